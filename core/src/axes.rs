@@ -2,6 +2,7 @@ use serde::{Deserialize, Serialize};
 
 /// ISO 2631-1 basicentric seat axes: x fore-aft, y lateral, z vertical (positive up).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
     X,
@@ -37,6 +38,7 @@ impl std::fmt::Display for Axis {
 
 /// One value per axis; serialises as `{"x": .., "y": .., "z": ..}` as the report contract wants.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Xyz<T> {
     pub x: T,
     pub y: T,
@@ -90,6 +92,7 @@ impl<T> Xyz<T> {
 ///
 /// `code` is a stable snake_case identifier scripts can match on; `message` is for people.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Warning {
     pub code: String,
     pub message: String,

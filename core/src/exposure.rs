@@ -213,6 +213,7 @@ impl Subject {
 
 /// The optional, unvalidated form used by the API body and CLI flags (every field defaults as in the CLI).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ExposureInput {
     pub daily_exposure_h: Option<f64>,
@@ -235,6 +236,7 @@ impl ExposureInput {
 
 /// The optional, unvalidated subject.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SubjectInput {
     pub age_years: Option<f64>,
