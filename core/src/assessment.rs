@@ -1,0 +1,163 @@
+//! The whole pipeline: Recording + Exposure + Subject → Report (and, optionally, the model's time series).
+//!
+//! Order and conventions (the report names them):
+//! 1. clipping is judged on the signal as read; the per-axis whole-record mean is removed (default);
+//! 2. ISO 2631-1 runs at the recording's own rate;
+//! 3. ISO 2631-5 runs on the conditioned signal resampled to exactly 160 Hz (omitted below 160 Hz);
+//! 4. the spine model is driven by the conditioned seat z acceleration at the recording's own rate;
+//! 5. the IRF uses the peak conditioned seat z acceleration and the model's total L5/S1 force.
+//!
+//! A stage that cannot run for this recording leaves its section `null` with a warning saying why; only
+//! inputs that make the whole assessment meaningless are errors.
+
+use crate::axes::{Axis, Warning};
+use crate::condition::{self, GravityRemoval};
+use crate::exposure::{Exposure, Subject};
+use crate::irf::{self, IrfParams};
+use crate::iso2631_1::{self, LimitProfile};
+use crate::iso2631_5;
+use crate::recording::{Recording, SampleRate};
+use crate::report::{ExposureSection, InputSection, Report};
+use crate::spine::{self, Series, SpineOptions};
+
+/// How to assess; `AssessmentOptions::new` gives the documented defaults.
+#[derive(Clone, Debug)]
+pub struct AssessmentOptions {
+    pub gravity_removal: GravityRemoval,
+    pub exposure: Exposure,
+    pub subject: Subject,
+    /// Keep the full-rate model series (for `--series` and the service's plots).
+    pub keep_series: bool,
+    pub spine: SpineOptions,
+    pub limits: LimitProfile,
+    pub irf: IrfParams,
+}
+
+impl AssessmentOptions {
+    pub fn new(exposure: Exposure, subject: Subject) -> Self {
+        Self {
+            gravity_removal: GravityRemoval::default(),
+            exposure,
+            subject,
+            keep_series: false,
+            spine: SpineOptions::default(),
+            limits: LimitProfile::default(),
+            irf: IrfParams::default(),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Assessment {
+    pub report: Report,
+    pub series: Option<Series>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum AssessmentError {
+    #[error("spine model: {0}")]
+    Spine(#[from] spine::SpineError),
+}
+
+/// Runs every stage; `progress` receives the completed fraction (0..=1) after each stage.
+pub fn assess(
+    recording: Recording,
+    source_warnings: Vec<Warning>,
+    options: &AssessmentOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Assessment, AssessmentError> {
+    let mut warnings = source_warnings;
+    warnings.extend(condition::detect_clipping(&recording));
+    let conditioned = condition::condition(recording, options.gravity_removal);
+    warnings.extend(conditioned.warnings);
+    let rec = conditioned.recording;
+    progress(0.05);
+
+    let iso2631_1 = match iso2631_1::evaluate(&rec, &options.exposure, &options.limits, &mut warnings) {
+        Ok(section) => Some(section),
+        Err(e) => {
+            warnings.push(Warning::new("iso2631_1_omitted", format!("ISO 2631-1 not evaluated: {e}")));
+            None
+        }
+    };
+    progress(0.25);
+
+    let iso2631_5 = evaluate_iso2631_5(&rec, options, &mut warnings);
+    progress(0.45);
+
+    let simulation = spine::simulate(rec.axis(Axis::Z), rec.rate(), options.subject.body_mass(), &options.spine)?;
+    progress(0.85);
+
+    let peak_seat_z_ms2 = rec.axis(Axis::Z).iter().fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
+    let irf = irf::evaluate(
+        peak_seat_z_ms2,
+        &simulation.series.l5s1_force_n,
+        rec.rate(),
+        &options.subject,
+        &options.irf,
+    );
+    progress(1.0);
+
+    let report = Report {
+        software: concat!("spinedose ", env!("CARGO_PKG_VERSION")).to_string(),
+        input: InputSection {
+            sample_rate_hz: rec.rate().hz(),
+            samples: rec.len() as u64,
+            duration_s: rec.duration_s(),
+            offsets_removed_ms2: conditioned.offsets_removed_ms2,
+            gravity_removal: options.gravity_removal,
+            gravity_detected: conditioned.gravity_detected,
+            warnings,
+        },
+        exposure: ExposureSection::new(&options.exposure, &options.subject),
+        iso2631_1,
+        iso2631_5,
+        spine: Some(simulation.summary),
+        irf: Some(irf),
+    };
+    Ok(Assessment {
+        report,
+        series: options.keep_series.then_some(simulation.series),
+    })
+}
+
+/// ISO 2631-5:2004 defines its lumbar models at 160 Hz only: resample to it, and omit the section below it.
+fn evaluate_iso2631_5(
+    rec: &Recording,
+    options: &AssessmentOptions,
+    warnings: &mut Vec<Warning>,
+) -> Option<iso2631_5::Iso2631_5Report> {
+    let model_rate = match SampleRate::new(iso2631_5::MODEL_RATE_HZ) {
+        Ok(rate) => rate,
+        Err(_) => return None,
+    };
+    if rec.rate().hz() < iso2631_5::MODEL_RATE_HZ {
+        warnings.push(Warning::new(
+            "iso2631_5_omitted",
+            format!(
+                "ISO 2631-5 needs at least {} Hz (its lumbar models are defined at 160 Hz); this recording is {} Hz",
+                iso2631_5::MODEL_RATE_HZ,
+                rec.rate().hz()
+            ),
+        ));
+        return None;
+    }
+    let resampled;
+    let at_160 = if rec.rate() == model_rate {
+        rec
+    } else {
+        resampled = condition::resample(rec, model_rate);
+        &resampled
+    };
+    match iso2631_5::evaluate(at_160, &options.exposure) {
+        Ok(mut section) => {
+            section.conventions.gravity_removal = options.gravity_removal;
+            section.conventions.resampler = condition::RESAMPLER.to_string();
+            Some(section)
+        }
+        Err(e) => {
+            warnings.push(Warning::new("iso2631_5_omitted", format!("ISO 2631-5 not evaluated: {e}")));
+            None
+        }
+    }
+}

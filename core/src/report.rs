@@ -1,0 +1,68 @@
+//! The report: the one JSON object that `spinedose analyze` prints and the API returns (DESIGN.md contract).
+//!
+//! Sections that cannot be computed for a recording are `null`, and `input.warnings` says why.
+
+use crate::axes::{Axis, Warning, Xyz};
+use crate::condition::GravityRemoval;
+use crate::exposure::{Exposure, Subject};
+use crate::irf::IrfReport;
+use crate::iso2631_1::Iso2631_1Report;
+use crate::iso2631_5::Iso2631_5Report;
+use crate::spine::SpineReport;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct Report {
+    /// The software that computed this report, `spinedose <version>`.
+    pub software: String,
+    pub input: InputSection,
+    pub exposure: ExposureSection,
+    pub iso2631_1: Option<Iso2631_1Report>,
+    pub iso2631_5: Option<Iso2631_5Report>,
+    pub spine: Option<SpineReport>,
+    pub irf: Option<IrfReport>,
+}
+
+/// What was analysed: the recording as read, and what conditioning did to it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct InputSection {
+    /// f_s of the recording as read (before any resampling for ISO 2631-5).
+    pub sample_rate_hz: f64,
+    /// N per axis.
+    pub samples: u64,
+    /// t_m = N / f_s.
+    pub duration_s: f64,
+    /// The per-axis mean that was subtracted (≈ +9.81 on z for a DC-coupled sensor); zeros with `none`.
+    pub offsets_removed_ms2: Xyz<f64>,
+    pub gravity_removal: GravityRemoval,
+    /// The axis whose mean is about ±1 g, if any (a DC-coupled sensor), whatever `gravity_removal` is.
+    pub gravity_detected: Option<Axis>,
+    pub warnings: Vec<Warning>,
+}
+
+/// The exposure and subject the figures assume (every default filled in).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct ExposureSection {
+    pub daily_exposure_h: f64,
+    pub days_per_year: f64,
+    pub age_start_years: f64,
+    pub exposure_years: u32,
+    pub age_years: f64,
+    pub body_mass_kg: f64,
+}
+
+impl ExposureSection {
+    pub fn new(exposure: &Exposure, subject: &Subject) -> Self {
+        Self {
+            daily_exposure_h: exposure.daily_exposure_h(),
+            days_per_year: exposure.days_per_year(),
+            age_start_years: exposure.age_start_years(),
+            exposure_years: exposure.exposure_years(),
+            age_years: subject.age_years(),
+            body_mass_kg: subject.body_mass().kg(),
+        }
+    }
+}
