@@ -1,0 +1,129 @@
+//! The whole pipeline (ingest → condition → every section) against invariances that a wrong conditioning
+//! or unit handling would break: a gravity offset or a change of units must not change any figure.
+
+use spinedose_core::assessment::{AssessmentOptions, assess};
+use spinedose_core::condition::GravityRemoval;
+use spinedose_core::ingest::{IngestOptions, decode};
+use spinedose_core::report::Report;
+use spinedose_core::{Exposure, G_MS2, Recording, SampleRate, Subject};
+
+/// 60 s at 1 kHz: broadband-ish vibration plus a few upward and downward shocks, deterministic.
+fn seat_signal(fs: f64) -> [Vec<f32>; 3] {
+    let n = (60.0 * fs) as usize;
+    let mut axes = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+    for i in 0..n {
+        let t = i as f64 / fs;
+        let shock = |t0: f64, amp: f64| {
+            let u = (t - t0) / 0.08;
+            if (0.0..1.0).contains(&u) { amp * (std::f64::consts::PI * u).sin() } else { 0.0 }
+        };
+        let x = 0.4 * (2.0 * std::f64::consts::PI * 1.7 * t).sin() + 0.2 * (2.0 * std::f64::consts::PI * 5.3 * t).sin();
+        let y = 0.3 * (2.0 * std::f64::consts::PI * 0.9 * t).sin() + 0.1 * (2.0 * std::f64::consts::PI * 7.1 * t).cos();
+        let z = 0.8 * (2.0 * std::f64::consts::PI * 4.2 * t).sin()
+            + 0.3 * (2.0 * std::f64::consts::PI * 11.0 * t).sin()
+            + shock(10.0, 12.0)
+            + shock(25.5, -8.0)
+            + shock(41.0, 15.0);
+        axes[0].push(x as f32);
+        axes[1].push(y as f32);
+        axes[2].push(z as f32);
+    }
+    axes
+}
+
+fn recording(fs: f64, z_offset_ms2: f32) -> Recording {
+    let [x, y, mut z] = seat_signal(fs);
+    z.iter_mut().for_each(|v| *v += z_offset_ms2);
+    Recording::new(SampleRate::new(fs).unwrap(), x, y, z).unwrap()
+}
+
+fn options(removal: GravityRemoval) -> AssessmentOptions {
+    let exposure = Exposure::default();
+    let subject = Subject::new(None, None, &exposure).unwrap();
+    let mut o = AssessmentOptions::new(exposure, subject);
+    o.gravity_removal = removal;
+    o
+}
+
+fn report(rec: Recording, removal: GravityRemoval) -> Report {
+    assess(rec, vec![], &options(removal), &mut |_| {}).unwrap().report
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-12)
+}
+
+#[test]
+fn a_gravity_offset_changes_no_figure() {
+    let clean = report(recording(1000.0, 0.0), GravityRemoval::Mean);
+    let dc = report(recording(1000.0, G_MS2 as f32), GravityRemoval::Mean);
+    assert!((dc.input.offsets_removed_ms2.z - clean.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3);
+    assert_eq!(dc.input.gravity_detected, Some(spinedose_core::Axis::Z));
+    assert_eq!(clean.input.gravity_detected, None);
+    let (c5, d5) = (clean.iso2631_5.as_ref().unwrap(), dc.iso2631_5.as_ref().unwrap());
+    // f32 storage of 9.81 + signal loses ~1e-6 m/s²: far below what would show a missing removal.
+    assert!(rel(d5.s_ed_mpa, c5.s_ed_mpa) < 1e-4, "S_ed {} vs {}", d5.s_ed_mpa, c5.s_ed_mpa);
+    assert!(rel(d5.r, c5.r) < 1e-4);
+    let (c1, d1) = (clean.iso2631_1.as_ref().unwrap(), dc.iso2631_1.as_ref().unwrap());
+    assert!(rel(d1.a8_ms2, c1.a8_ms2) < 1e-4);
+    assert!(rel(d1.vdv_daily_ms175, c1.vdv_daily_ms175) < 1e-4);
+    assert!(rel(d1.axes.z.crest_factor, c1.axes.z.crest_factor) < 1e-3);
+    let (cs, ds) = (clean.spine.as_ref().unwrap(), dc.spine.as_ref().unwrap());
+    assert!(rel(ds.l5s1_force_n.max, cs.l5s1_force_n.max) < 1e-4);
+}
+
+#[test]
+fn leaving_gravity_in_is_visible() {
+    let kept = report(recording(1000.0, G_MS2 as f32), GravityRemoval::None);
+    let removed = report(recording(1000.0, G_MS2 as f32), GravityRemoval::Mean);
+    assert_eq!(kept.input.offsets_removed_ms2.z, 0.0);
+    let (k, r) = (kept.iso2631_5.unwrap().s_ed_mpa, removed.iso2631_5.unwrap().s_ed_mpa);
+    // The z response never crosses zero without removal, so S_ed grows markedly (reference: roughly doubles).
+    assert!(k > 1.3 * r, "S_ed with gravity left in {k} vs removed {r}");
+}
+
+#[test]
+fn g_units_equal_ms2_units() {
+    let [x, y, z] = seat_signal(1000.0);
+    let mut ms2 = String::from("time_s,ax_m_s2,ay_m_s2,az_m_s2\n");
+    let mut g = String::from("time_s,x_g,y_g,z_g\n");
+    for i in 0..x.len() {
+        let t = i as f64 / 1000.0;
+        ms2.push_str(&format!("{t:.3},{:.7},{:.7},{:.7}\n", x[i], y[i], z[i]));
+        let gz = f64::from(z[i]) / G_MS2 + 1.0; // a DC-coupled logger in g
+        g.push_str(&format!("{t:.3},{:.9},{:.9},{:.9}\n", f64::from(x[i]) / G_MS2, f64::from(y[i]) / G_MS2, gz));
+    }
+    let opts = IngestOptions::default();
+    let a = decode(ms2.as_bytes(), &opts).unwrap();
+    let b = decode(g.as_bytes(), &opts).unwrap();
+    let ra = report(a.recording, GravityRemoval::Mean);
+    let rb = report(b.recording, GravityRemoval::Mean);
+    assert!((rb.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3);
+    assert!(rel(rb.iso2631_5.as_ref().unwrap().s_ed_mpa, ra.iso2631_5.as_ref().unwrap().s_ed_mpa) < 1e-4);
+    assert!(rel(rb.iso2631_1.as_ref().unwrap().a8_ms2, ra.iso2631_1.as_ref().unwrap().a8_ms2) < 1e-4);
+}
+
+#[test]
+fn below_160_hz_omits_iso2631_5_with_a_warning_and_keeps_the_rest() {
+    let r = report(recording(100.0, 0.0), GravityRemoval::Mean);
+    assert!(r.iso2631_5.is_none());
+    assert!(r.input.warnings.iter().any(|w| w.code == "iso2631_5_omitted"), "{:?}", r.input.warnings);
+    assert!(r.iso2631_1.is_some() && r.spine.is_some() && r.irf.is_some());
+}
+
+#[test]
+fn resampling_to_160_hz_barely_moves_s_ed() {
+    // The same signal sampled at 1 kHz and at 800 Hz goes through different resampling ratios to 160 Hz;
+    // the reference says good resamplers agree on S_ed within 1 %.
+    let a = report(recording(1000.0, 0.0), GravityRemoval::Mean).iso2631_5.unwrap().s_ed_mpa;
+    let b = report(recording(800.0, 0.0), GravityRemoval::Mean).iso2631_5.unwrap().s_ed_mpa;
+    assert!(rel(a, b) < 0.01, "S_ed at 1 kHz {a} vs 800 Hz {b}");
+}
+
+#[test]
+fn progress_reaches_one_and_never_goes_back() {
+    let mut seen = Vec::new();
+    assess(recording(1000.0, 0.0), vec![], &options(GravityRemoval::Mean), &mut |p| seen.push(p)).unwrap();
+    assert_eq!(seen.last(), Some(&1.0));
+    assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
+}
