@@ -5,8 +5,12 @@
 
 /// Axis names, per-axis triples and quality warnings shared by every stage.
 pub mod axes;
+/// Conditioning: DC/gravity removal, anti-aliased resampling, clipping and gravity flags.
+pub mod condition;
 /// Exposure (daily hours, days per year, working life) and subject (age, body mass) inputs, parsed.
 pub mod exposure;
+/// Reading CSV, telematics JSON and raw f32 recordings into a `Recording`, with located errors.
+pub mod ingest;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
 

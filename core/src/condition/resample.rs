@@ -1,0 +1,236 @@
+//! Anti-aliased resampling to any rate: a Kaiser-windowed-sinc polyphase FIR of our own.
+//!
+//! Why not rubato: its v5 API is built around audio adapters and chunked streaming, so a whole-record,
+//! zero-delay resample needs buffer plumbing and delay bookkeeping, and its FFT resampler only handles
+//! integer rate pairs (an HVM200's 7161.45833 Hz is not). A direct polyphase FIR does every ratio with
+//! one code path, and because each output is a symmetric kernel centred on its own instant,
+//! output sample k lies at t_k = k/f_out exactly: there is no filter delay to compensate.
+//!
+//! Filter (f_lo = min(f_in, f_out)): passband 0…0.36 f_lo (ripple ≤ 0.1 %), stopband from 0.5 f_lo
+//! (the lower Nyquist) at ≥ 60 dB; Kaiser design, β = 0.1102 (A − 8.7), length
+//! N = (A − 7.95)/(2.285 Δω) (Kaiser 1974; Oppenheim & Schafer, *Discrete-Time Signal Processing*,
+//! eq. 7.62–7.63). Each phase row is normalised to unit DC gain. Rational ratios (1000 → 160 is 25/4)
+//! use exactly L phases; others 1024 phases, the nearest one per output (≤ 1/2048 input sample of timing
+//! error). Beyond the ends the signal is held at its first/last value so a DC offset leaves no edge
+//! transient.
+//!
+//! Inner products run in f32 with eight partial sums, which the compiler vectorises: the output is
+//! stored as f32, and the accumulated rounding (~20 ε_f32 relative to Σ|h x|) is below that storage
+//! precision, while f64 accumulation would halve the vector width on the 8-hour path.
+
+use crate::{Recording, SampleRate, Xyz};
+
+const PASS_FRACTION: f64 = 0.36;
+const STOP_FRACTION: f64 = 0.5;
+const STOPBAND_DB: f64 = 60.0;
+const MAX_PHASES: usize = 1024;
+const MAX_TABLE: usize = 1 << 23;
+const LANES: usize = 8;
+
+/// Zeroth-order modified Bessel function I₀(x) by its power series (converges for all x).
+fn bessel_i0(x: f64) -> f64 {
+    let q = x * x / 4.0;
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    for k in 1..200 {
+        term *= q / (k * k) as f64;
+        sum += term;
+        if term < sum * 1e-17 {
+            break;
+        }
+    }
+    sum
+}
+
+fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-12 {
+        1.0
+    } else {
+        let px = std::f64::consts::PI * x;
+        px.sin() / px
+    }
+}
+
+/// Where output k reads: either exact integer arithmetic (rational ratio) or f64 positions.
+#[derive(Clone, Copy, Debug)]
+enum Stepping {
+    /// u_k = k·num/den input samples; phase = (k·num) mod den.
+    Rational { num: u64, den: u64 },
+    /// u_k = k·ratio, phase rounded to one of `phases`.
+    Real { ratio: f64, phases: usize },
+}
+
+struct Bank {
+    /// `phases` rows of `width` coefficients (zero-padded to a multiple of LANES).
+    table: Vec<f32>,
+    width: usize,
+    /// Taps start at n0 − half + 1.
+    half: usize,
+    stepping: Stepping,
+}
+
+fn rational(ratio: f64) -> Option<(u64, u64)> {
+    (1..=MAX_PHASES as u64).find_map(|den| {
+        let num = ratio * den as f64;
+        let r = num.round();
+        ((num - r).abs() <= 1e-9 * num.max(1.0) && r >= 1.0).then_some((r as u64, den))
+    })
+}
+
+impl Bank {
+    fn new(f_in: f64, f_out: f64) -> Self {
+        let ratio = f_in / f_out;
+        let f_lo = f_in.min(f_out);
+        // In cycles per input sample.
+        let cutoff = 0.5 * (PASS_FRACTION + STOP_FRACTION) * f_lo / f_in;
+        let transition = (STOP_FRACTION - PASS_FRACTION) * f_lo / f_in;
+        let beta = 0.1102 * (STOPBAND_DB - 8.7);
+        let taps = (STOPBAND_DB - 7.95) / (2.285 * 2.0 * std::f64::consts::PI * transition);
+        let half = (taps / 2.0).ceil().max(1.0) as usize;
+        let width = (2 * half).div_ceil(LANES) * LANES;
+        let stepping = match rational(ratio) {
+            Some((num, den)) => Stepping::Rational { num, den },
+            None => Stepping::Real {
+                ratio,
+                phases: (MAX_TABLE / width).clamp(16, MAX_PHASES),
+            },
+        };
+        let phases = match stepping {
+            Stepping::Rational { den, .. } => den as usize,
+            Stepping::Real { phases, .. } => phases,
+        };
+        let i0_beta = bessel_i0(beta);
+        let mut table = vec![0f32; phases * width];
+        for (p, row) in table.chunks_exact_mut(width).enumerate() {
+            let frac = p as f64 / phases as f64;
+            let mut coeffs = Vec::with_capacity(2 * half);
+            for j in 0..2 * half {
+                // Tap j reads input n0 − half + 1 + j, at distance τ from the output instant.
+                let tau = j as f64 - (half as f64 - 1.0) - frac;
+                let r = tau / half as f64;
+                let w = if r.abs() < 1.0 {
+                    bessel_i0(beta * (1.0 - r * r).sqrt()) / i0_beta
+                } else {
+                    0.0
+                };
+                coeffs.push(2.0 * cutoff * sinc(2.0 * cutoff * tau) * w);
+            }
+            let dc: f64 = coeffs.iter().sum();
+            for (slot, c) in row.iter_mut().zip(&coeffs) {
+                *slot = (c / dc) as f32;
+            }
+        }
+        Self {
+            table,
+            width,
+            half,
+            stepping,
+        }
+    }
+
+    /// Input position n0 and phase row of output k.
+    #[inline]
+    fn locate(&self, k: usize) -> (usize, usize) {
+        match self.stepping {
+            Stepping::Rational { num, den } => {
+                let u = k as u64 * num;
+                ((u / den) as usize, (u % den) as usize)
+            }
+            Stepping::Real { ratio, phases } => {
+                let u = k as f64 * ratio;
+                let n0 = u.floor();
+                let p = ((u - n0) * phases as f64).round() as usize;
+                if p >= phases {
+                    (n0 as usize + 1, 0)
+                } else {
+                    (n0 as usize, p)
+                }
+            }
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f32], b: &[f32]) -> f32 {
+    let mut acc = [0f32; LANES];
+    for (x, h) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+        for i in 0..LANES {
+            acc[i] += x[i] * h[i];
+        }
+    }
+    acc.iter().sum()
+}
+
+fn resample_axis(bank: &Bank, input: &[f32], out_len: usize) -> Vec<f32> {
+    let n = input.len();
+    let mut out = Vec::with_capacity(out_len);
+    let mut window = vec![0f32; bank.width];
+    let last = input.last().copied().unwrap_or(0.0);
+    let first = input.first().copied().unwrap_or(0.0);
+    for k in 0..out_len {
+        let (n0, p) = bank.locate(k);
+        let row = &bank.table[p * bank.width..(p + 1) * bank.width];
+        let start = (n0 + 1).checked_sub(bank.half);
+        let y = match start.and_then(|s| input.get(s..s + bank.width)) {
+            Some(slice) => dot(slice, row),
+            None => {
+                // Near the ends: hold the edge values.
+                for (j, w) in window.iter_mut().enumerate() {
+                    let idx = (n0 + 1 + j) as isize - bank.half as isize;
+                    *w = if idx < 0 {
+                        first
+                    } else {
+                        input.get(idx as usize).copied().unwrap_or(last)
+                    };
+                }
+                dot(&window, row)
+            }
+        };
+        out.push(y.clamp(f32::MIN, f32::MAX));
+    }
+    debug_assert!(n > 0);
+    out
+}
+
+/// Resamples to `target` with the anti-aliasing FIR above; output k is at t = k/f_out.
+///
+/// Output length: ⌊(N − 1)·f_out/f_in⌋ + 1 (every output instant within the input's span).
+pub fn resample(recording: &Recording, target: SampleRate) -> Recording {
+    let f_in = recording.rate().hz();
+    let f_out = target.hz();
+    if f_in == f_out {
+        return recording.clone();
+    }
+    let bank = Bank::new(f_in, f_out);
+    let n = recording.len();
+    let out_len = (((n - 1) as f64) * f_out / f_in + 1e-9).floor() as usize + 1;
+    let axes: Xyz<Vec<f32>> =
+        Xyz::from_fn(|axis| resample_axis(&bank, recording.axis(axis), out_len));
+    match Recording::new(target, axes.x, axes.y, axes.z) {
+        Ok(r) => r,
+        // Unreachable: three equal non-empty lengths of finite (clamped) values.
+        Err(e) => unreachable!("resampling keeps the recording invariants: {e}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bessel_matches_tabulated_values() {
+        // Abramowitz & Stegun table 9.8: I0(1) = 1.266065878, I0(5) = 27.23987182.
+        assert!((bessel_i0(1.0) - 1.266_065_878).abs() < 1e-9);
+        assert!((bessel_i0(5.0) - 27.239_871_82).abs() < 1e-7);
+    }
+
+    #[test]
+    fn finds_rational_ratios() {
+        assert_eq!(rational(1000.0 / 160.0), Some((25, 4)));
+        assert_eq!(rational(512.0 / 160.0), Some((16, 5)));
+        assert_eq!(rational(900.0 / 160.0), Some((45, 8)));
+        // 7161.45833 Hz is the HVM200's 5.5 MHz / 768 to 9 digits: 34375/768 per 160 Hz output.
+        assert_eq!(rational(7161.45833 / 160.0), Some((34375, 768)));
+        assert_eq!(rational(std::f64::consts::PI * 100.0 / 160.0), None);
+    }
+}

@@ -1,0 +1,632 @@
+//! Delimited text (CSV, `;`-separated with decimal commas, tab-separated) → samples.
+//!
+//! Why a hand-written row parser: the `csv` crate's record path (`ByteRecord` + field iteration +
+//! float parsing) measured well below the 400 MB/s target on the 8-hour 1 kHz file, because every row pays
+//! for quote-state tracking and field bookkeeping that a numeric table never needs. Data rows are
+//! therefore split in place over a fixed buffer (memchr for newlines, fast-float2 `parse_partial` for
+//! numbers, which also finds where each field ends), and the `csv` crate reads the header and any
+//! quoted row, where quoting rules matter and speed does not. Only the decoded f32 samples grow with the
+//! file (plus the timestamps, and only when interpolation of irregular stamps was asked for).
+
+use super::columns::{HeaderLayout, layout_from_header};
+use super::error::{IngestError, IngestErrorKind};
+use super::lines::for_each_line;
+use super::time::{IsoStamp, TimeChecker, TimeKind, decimal_resolution, parse_iso8601};
+use super::units::{Units, hint_from_comment};
+use super::{Columns, IngestOptions, TimeInfo};
+use std::io::Read;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    Skip,
+    Time,
+    Accel(usize),
+}
+
+/// The first ISO stamp; later stamps are seconds after it.
+#[derive(Clone, Copy, Debug)]
+struct IsoOrigin {
+    unix_s: i64,
+    nanos: u32,
+}
+
+struct TimeColumn {
+    index: usize,
+    kind: TimeKind,
+    checker: TimeChecker,
+    iso_origin: Option<IsoOrigin>,
+    first_value: Option<f64>,
+}
+
+/// Decided at the first data row.
+struct Layout {
+    sep: u8,
+    decimal_comma: bool,
+    roles: Vec<Role>,
+    expected_fields: usize,
+    names: Vec<String>,
+    accel_columns: [usize; 3],
+    scale: f64,
+    time: Option<TimeColumn>,
+}
+
+struct State<'o> {
+    options: &'o IngestOptions,
+    comment_units: Option<Units>,
+    header: Option<(Vec<String>, u8, HeaderLayout)>,
+    layout: Option<Layout>,
+    units: Option<(Units, bool)>,
+    samples: [Vec<f32>; 3],
+    rows: u64,
+}
+
+fn is_blank(line: &[u8]) -> bool {
+    line.iter().all(u8::is_ascii_whitespace)
+}
+
+fn show(cell: &[u8]) -> String {
+    let s = String::from_utf8_lossy(cell);
+    let s = s.trim();
+    if s.chars().count() > 40 {
+        format!("{}…", s.chars().take(40).collect::<String>())
+    } else {
+        s.to_string()
+    }
+}
+
+/// Separator priority tab > `;` > `,`: a `;` or tab file may use `,` as its decimal mark.
+fn sniff_separator(line: &[u8]) -> u8 {
+    if line.contains(&b'\t') {
+        b'\t'
+    } else if line.contains(&b';') {
+        b';'
+    } else {
+        b','
+    }
+}
+
+/// Splits one line with real CSV quoting rules (header and quoted rows only).
+fn split_quoted(line: &[u8], sep: u8) -> Vec<Vec<u8>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .delimiter(sep)
+        .flexible(true)
+        .from_reader(line);
+    let mut record = csv::ByteRecord::new();
+    match reader.read_byte_record(&mut record) {
+        Ok(true) => record.iter().map(|f| f.to_vec()).collect(),
+        _ => line.split(|&b| b == sep).map(<[u8]>::to_vec).collect(),
+    }
+}
+
+fn trim(cell: &[u8]) -> &[u8] {
+    let start = cell
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(cell.len());
+    let end = cell
+        .iter()
+        .rposition(|b| !b.is_ascii_whitespace())
+        .map_or(start, |e| e + 1);
+    &cell[start..end.max(start)]
+}
+
+/// Parses a whole cell as a number (slow path: header sniffing, quoted rows).
+fn parse_cell(cell: &[u8], decimal_comma: bool) -> Option<f64> {
+    let cell = trim(cell);
+    let cell = cell
+        .strip_prefix(b"\"")
+        .and_then(|c| c.strip_suffix(b"\""))
+        .unwrap_or(cell);
+    if decimal_comma {
+        let fixed: Vec<u8> = cell
+            .iter()
+            .map(|&b| if b == b',' { b'.' } else { b })
+            .collect();
+        fast_float2::parse::<f64, _>(trim(&fixed)).ok()
+    } else {
+        fast_float2::parse::<f64, _>(trim(cell)).ok()
+    }
+}
+
+fn looks_like_data(fields: &[Vec<u8>], sep: u8) -> bool {
+    let decimal_comma = sep != b',';
+    fields.iter().all(|f| {
+        parse_cell(f, decimal_comma).is_some()
+            || parse_iso8601(&String::from_utf8_lossy(f)).is_some()
+    })
+}
+
+impl State<'_> {
+    fn line(&mut self, line_no: u64, line: &[u8]) -> Result<(), IngestError> {
+        if let Some(layout) = &mut self.layout {
+            // Hot path: data rows.
+            if line.first() == Some(&b'#') || is_blank(line) {
+                return Ok(());
+            }
+            self.rows += 1;
+            return parse_row(layout, &mut self.samples, line, line_no, self.rows);
+        }
+        let trimmed = trim(line);
+        if trimmed.is_empty() {
+            return Ok(());
+        }
+        if let Some(comment) = trimmed.strip_prefix(b"#") {
+            if self.comment_units.is_none() && self.header.is_none() {
+                self.comment_units = hint_from_comment(&String::from_utf8_lossy(comment));
+            }
+            return Ok(());
+        }
+        let sep = match &self.header {
+            Some((_, sep, _)) => *sep,
+            None => sniff_separator(line),
+        };
+        let fields = split_quoted(line, sep);
+        if self.header.is_none() && !looks_like_data(&fields, sep) {
+            let names: Vec<String> = fields
+                .iter()
+                .map(|f| String::from_utf8_lossy(trim(f)).into_owned())
+                .collect();
+            let layout = layout_from_header(&names).map_err(|m| {
+                IngestError::new(IngestErrorKind::MissingColumns, m).at_line(line_no)
+            })?;
+            self.header = Some((names, sep, layout));
+            return Ok(());
+        }
+        self.layout = Some(self.decide_layout(line_no, line, sep, &fields)?);
+        self.rows += 1;
+        match &mut self.layout {
+            Some(layout) => parse_row(layout, &mut self.samples, line, line_no, self.rows),
+            None => Ok(()),
+        }
+    }
+
+    fn decide_layout(
+        &mut self,
+        line_no: u64,
+        line: &[u8],
+        sep: u8,
+        fields: &[Vec<u8>],
+    ) -> Result<Layout, IngestError> {
+        let decimal_comma = sep != b',' && line.contains(&b',');
+        let (names, header_layout) = match self.header.take() {
+            Some((names, _, layout)) => (names, layout),
+            None => {
+                let names: Vec<String> = match fields.len() {
+                    4 => ["t", "x", "y", "z"].map(String::from).to_vec(),
+                    3 => ["x", "y", "z"].map(String::from).to_vec(),
+                    n => {
+                        return Err(IngestError::new(
+                            IngestErrorKind::MissingColumns,
+                            format!(
+                                "no header and {n} columns: without a header the columns must be \
+                                 t,x,y,z (4) or x,y,z (3)"
+                            ),
+                        )
+                        .at_line(line_no));
+                    }
+                };
+                let layout = HeaderLayout {
+                    time: (fields.len() == 4).then_some(0),
+                    accel: if fields.len() == 4 {
+                        [1, 2, 3]
+                    } else {
+                        [0, 1, 2]
+                    },
+                    units_hint: None,
+                    time_name_says_ms: false,
+                };
+                (names, layout)
+            }
+        };
+        let (units, assumed) = match (
+            self.options.units,
+            header_layout.units_hint,
+            self.comment_units,
+        ) {
+            (Some(u), _, _) => (u, false),
+            (None, Some(u), _) | (None, None, Some(u)) => (u, false),
+            (None, None, None) => (Units::Ms2, true),
+        };
+        self.units = Some((units, assumed));
+        let expected_fields = names.len();
+        let mut roles = vec![Role::Skip; expected_fields];
+        for (axis, &col) in header_layout.accel.iter().enumerate() {
+            if let Some(r) = roles.get_mut(col) {
+                *r = Role::Accel(axis);
+            }
+        }
+        let time = match header_layout.time {
+            Some(index) => {
+                if let Some(r) = roles.get_mut(index) {
+                    *r = Role::Time;
+                }
+                let cell = fields.get(index).map(|f| trim(f)).unwrap_or_default();
+                let kind = if parse_iso8601(&String::from_utf8_lossy(cell)).is_some() {
+                    TimeKind::Iso8601
+                } else {
+                    match parse_cell(cell, decimal_comma) {
+                        Some(v) => TimeKind::from_numeric(v, header_layout.time_name_says_ms),
+                        // Reported with its location by the row parser.
+                        None => TimeKind::RelativeSeconds,
+                    }
+                };
+                Some(TimeColumn {
+                    index,
+                    kind,
+                    checker: TimeChecker::new(self.options.resample_irregular),
+                    iso_origin: None,
+                    first_value: None,
+                })
+            }
+            None => None,
+        };
+        // Trailing columns nobody reads need not be split, only counted.
+        let last_used = roles.iter().rposition(|r| *r != Role::Skip).unwrap_or(0);
+        roles.truncate(last_used + 1);
+        Ok(Layout {
+            sep,
+            decimal_comma,
+            roles,
+            expected_fields,
+            accel_columns: header_layout.accel,
+            names,
+            scale: units.to_ms2(),
+            time,
+        })
+    }
+
+    fn finish(self) -> Result<(Columns, Units, bool, Option<TimeInfo>), IngestError> {
+        let Some(layout) = self.layout else {
+            return Err(IngestError::empty());
+        };
+        let (units, assumed) = self.units.unwrap_or((Units::Ms2, true));
+        let names = layout.accel_columns.map(|c| {
+            layout
+                .names
+                .get(c)
+                .cloned()
+                .unwrap_or_else(|| format!("column {}", c + 1))
+        });
+        let time = layout.time.map(|t| {
+            let field = layout.names.get(t.index).cloned().unwrap_or_default();
+            let start_unix_s = match (t.kind, t.iso_origin, t.first_value) {
+                (TimeKind::Iso8601, Some(o), _) => {
+                    Some(o.unix_s as f64 + f64::from(o.nanos) * 1e-9)
+                }
+                (TimeKind::EpochMillis, _, Some(v)) => Some(v * 1e-3),
+                (TimeKind::EpochSeconds, _, Some(v)) => Some(v),
+                _ => None,
+            };
+            TimeInfo {
+                kind: t.kind,
+                checker: t.checker,
+                field,
+                column: t.index as u64 + 1,
+                start_unix_s,
+            }
+        });
+        let [x, y, z] = self.samples;
+        Ok((
+            Columns {
+                samples: [x, y, z],
+                names,
+            },
+            units,
+            assumed,
+            time,
+        ))
+    }
+}
+
+/// Decodes delimited text; samples are in m/s² on the source axes (the caller maps them).
+pub(super) fn read_csv<R: Read>(
+    reader: R,
+    options: &IngestOptions,
+) -> Result<(Columns, Units, bool, Option<TimeInfo>), IngestError> {
+    let mut state = State {
+        options,
+        comment_units: None,
+        header: None,
+        layout: None,
+        units: None,
+        samples: [Vec::new(), Vec::new(), Vec::new()],
+        rows: 0,
+    };
+    let reserve = options.size_hint_bytes.map(|b| b / 16).unwrap_or(0);
+    let reserve = usize::try_from(reserve.min(1 << 31)).unwrap_or(0);
+    for s in &mut state.samples {
+        s.reserve(reserve.min(1 << 20));
+    }
+    let mut reserved = false;
+    for_each_line(reader, |line_no, line| {
+        state.line(line_no, line)?;
+        // Once the row length is known, reserve for the whole file from the size hint.
+        if !reserved && state.rows == 64 {
+            reserved = true;
+            if let Some(bytes) = options.size_hint_bytes {
+                let per_row = (line.len() as u64 + 1).max(8);
+                let rows =
+                    usize::try_from((bytes / per_row).saturating_mul(103) / 100).unwrap_or(0);
+                for s in &mut state.samples {
+                    s.reserve(rows.min(1 << 32).saturating_sub(s.len()));
+                }
+            }
+        }
+        Ok(())
+    })?;
+    if state.rows == 0 {
+        return Err(IngestError::empty());
+    }
+    state.finish()
+}
+
+#[cold]
+fn cell_error(
+    kind: IngestErrorKind,
+    layout: &Layout,
+    line_no: u64,
+    col: usize,
+    message: String,
+) -> IngestError {
+    let mut e = IngestError::new(kind, message)
+        .at_line(line_no)
+        .at_column(col as u64 + 1);
+    if let Some(name) = layout.names.get(col) {
+        e = e.with_field(name.clone());
+    }
+    e
+}
+
+/// End of the field that starts at `pos`.
+#[inline]
+fn field_end(line: &[u8], pos: usize, sep: u8) -> usize {
+    match line.get(pos..).and_then(|rest| memchr::memchr(sep, rest)) {
+        Some(i) => pos + i,
+        None => line.len(),
+    }
+}
+
+/// Parses the number at `pos`; returns it and the position of the separator (or line end) after it.
+#[inline]
+fn number_at(line: &[u8], mut pos: usize, sep: u8, decimal_comma: bool) -> Option<(f64, usize)> {
+    while line.get(pos) == Some(&b' ') {
+        pos += 1;
+    }
+    if decimal_comma {
+        let end = field_end(line, pos, sep);
+        let cell = line.get(pos..end)?;
+        let mut buf = [0u8; 64];
+        let n = cell.len();
+        if n > buf.len() {
+            return None;
+        }
+        for (o, &b) in buf.iter_mut().zip(cell) {
+            *o = if b == b',' { b'.' } else { b };
+        }
+        let v = fast_float2::parse::<f64, _>(trim(buf.get(..n)?)).ok()?;
+        return Some((v, end));
+    }
+    let (v, used) = fast_float2::parse_partial::<f64, _>(line.get(pos..)?).ok()?;
+    let mut end = pos + used;
+    while line.get(end) == Some(&b' ') {
+        end += 1;
+    }
+    match line.get(end) {
+        None => Some((v, end)),
+        Some(&b) if b == sep => Some((v, end)),
+        Some(_) => None,
+    }
+}
+
+fn parse_row(
+    layout: &mut Layout,
+    samples: &mut [Vec<f32>; 3],
+    line: &[u8],
+    line_no: u64,
+    row: u64,
+) -> Result<(), IngestError> {
+    if line.contains(&b'"') {
+        return parse_quoted_row(layout, samples, line, line_no, row);
+    }
+    let sep = layout.sep;
+    let mut pos = 0usize;
+    let mut accel = [0f32; 3];
+    for col in 0..layout.roles.len() {
+        if col > 0 {
+            if pos >= line.len() {
+                return Err(truncated(layout, line_no, col));
+            }
+            pos += 1;
+        }
+        let role = layout.roles.get(col).copied().unwrap_or(Role::Skip);
+        match role {
+            Role::Skip => pos = field_end(line, pos, sep),
+            Role::Time => {
+                let end = field_end(line, pos, sep);
+                let cell = line.get(pos..end).unwrap_or_default();
+                time_cell(layout, cell, line_no, col, row)?;
+                pos = end;
+            }
+            Role::Accel(axis) => match number_at(line, pos, sep, layout.decimal_comma) {
+                Some((v, end)) => {
+                    accel[axis] = to_sample(layout, v, line_no, col)?;
+                    pos = end;
+                }
+                None => {
+                    let end = field_end(line, pos, sep);
+                    return Err(bad_number(layout, line, pos, end, line_no, col));
+                }
+            },
+        }
+    }
+    // Fields after the last one read still have to be there.
+    if layout.expected_fields > layout.roles.len() {
+        let rest = line.get(pos..).unwrap_or_default();
+        let have = layout.roles.len() + memchr::memchr_iter(sep, rest).count();
+        if have < layout.expected_fields {
+            return Err(truncated(layout, line_no, have));
+        }
+    }
+    for (s, v) in samples.iter_mut().zip(accel) {
+        s.push(v);
+    }
+    Ok(())
+}
+
+#[cold]
+fn truncated(layout: &Layout, line_no: u64, have: usize) -> IngestError {
+    cell_error(
+        IngestErrorKind::TruncatedRow,
+        layout,
+        line_no,
+        have,
+        format!(
+            "truncated row: {have} field(s) where the layout has {}",
+            layout.expected_fields
+        ),
+    )
+}
+
+#[cold]
+fn bad_number(
+    layout: &Layout,
+    line: &[u8],
+    pos: usize,
+    end: usize,
+    line_no: u64,
+    col: usize,
+) -> IngestError {
+    let cell = line.get(pos..end).unwrap_or_default();
+    let message = if trim(cell).is_empty() {
+        "empty cell where a number is expected".to_string()
+    } else {
+        format!("not a number: {:?}", show(cell))
+    };
+    cell_error(IngestErrorKind::NotANumber, layout, line_no, col, message)
+}
+
+#[inline]
+fn to_sample(layout: &Layout, v: f64, line_no: u64, col: usize) -> Result<f32, IngestError> {
+    let s = (v * layout.scale) as f32;
+    if s.is_finite() {
+        Ok(s)
+    } else {
+        Err(cell_error(
+            IngestErrorKind::NonFinite,
+            layout,
+            line_no,
+            col,
+            format!("not a finite number (or beyond the f32 range): {v}"),
+        ))
+    }
+}
+
+fn time_cell(
+    layout: &mut Layout,
+    cell: &[u8],
+    line_no: u64,
+    col: usize,
+    row: u64,
+) -> Result<(), IngestError> {
+    let Layout {
+        names,
+        time,
+        decimal_comma,
+        ..
+    } = layout;
+    let decimal_comma = *decimal_comma;
+    let name = names.get(col).map(String::as_str).unwrap_or("t");
+    let Some(time) = time else {
+        return Ok(());
+    };
+    let value = if time.kind == TimeKind::Iso8601 {
+        let stamp: Option<IsoStamp> = std::str::from_utf8(cell).ok().and_then(parse_iso8601);
+        let Some(stamp) = stamp else {
+            return Err(IngestError::new(
+                IngestErrorKind::BadTimestamp,
+                format!("not an ISO 8601 time: {:?}", show(cell)),
+            )
+            .at_line(line_no)
+            .at_column(col as u64 + 1)
+            .with_field(name));
+        };
+        let origin = *time.iso_origin.get_or_insert(IsoOrigin {
+            unix_s: stamp.unix_s,
+            nanos: stamp.nanos,
+        });
+        if row <= 1000 {
+            time.checker
+                .note_resolution(10f64.powi(-(stamp.fraction_digits.min(9) as i32)));
+        }
+        (stamp.unix_s - origin.unix_s) as f64
+            + (f64::from(stamp.nanos) - f64::from(origin.nanos)) * 1e-9
+    } else {
+        let parsed = if decimal_comma {
+            parse_cell(cell, true)
+        } else {
+            fast_float2::parse::<f64, _>(trim(cell)).ok()
+        };
+        match parsed {
+            Some(v) if v.is_finite() => {
+                if row <= 1000 {
+                    time.checker.note_resolution(decimal_resolution(trim(cell)));
+                }
+                if time.first_value.is_none() {
+                    time.first_value = Some(v);
+                }
+                v
+            }
+            Some(v) => {
+                return Err(IngestError::new(
+                    IngestErrorKind::NonFinite,
+                    format!("time is not a finite number: {v}"),
+                )
+                .at_line(line_no)
+                .at_column(col as u64 + 1)
+                .with_field(name));
+            }
+            None => {
+                let message = if trim(cell).is_empty() {
+                    "empty time cell".to_string()
+                } else {
+                    format!("time is not a number: {:?}", show(cell))
+                };
+                return Err(IngestError::new(IngestErrorKind::NotANumber, message)
+                    .at_line(line_no)
+                    .at_column(col as u64 + 1)
+                    .with_field(name));
+            }
+        }
+    };
+    time.checker.push(value, line_no, name, col as u64 + 1)
+}
+
+/// Rows with quotes go through the `csv` crate's quoting rules, then the same cell checks.
+fn parse_quoted_row(
+    layout: &mut Layout,
+    samples: &mut [Vec<f32>; 3],
+    line: &[u8],
+    line_no: u64,
+    row: u64,
+) -> Result<(), IngestError> {
+    let fields = split_quoted(line, layout.sep);
+    if fields.len() < layout.expected_fields {
+        return Err(truncated(layout, line_no, fields.len()));
+    }
+    let mut accel = [0f32; 3];
+    for (col, cell) in fields.iter().enumerate().take(layout.roles.len()) {
+        match layout.roles.get(col).copied().unwrap_or(Role::Skip) {
+            Role::Skip => {}
+            Role::Time => time_cell(layout, cell, line_no, col, row)?,
+            Role::Accel(axis) => match parse_cell(cell, layout.decimal_comma) {
+                Some(v) => accel[axis] = to_sample(layout, v, line_no, col)?,
+                None => return Err(bad_number(layout, cell, 0, cell.len(), line_no, col)),
+            },
+        }
+    }
+    for (s, v) in samples.iter_mut().zip(accel) {
+        s.push(v);
+    }
+    Ok(())
+}

@@ -1,0 +1,103 @@
+//! Streaming line splitter over any `Read`: a fixed buffer, memchr to find newlines, no whole-file text.
+
+use super::error::{IngestError, IngestErrorKind};
+use std::io::{ErrorKind, Read};
+
+const CHUNK: usize = 1 << 20;
+/// Longer lines are refused: no text recording has them, binary data read as text does.
+const MAX_LINE: usize = 16 << 20;
+
+/// Calls `f(line_number, bytes)` for every line (1-based physical numbers; `\n` or `\r\n` stripped, a
+/// UTF-8 byte-order mark stripped from line 1). Stops at the first error `f` returns.
+pub fn for_each_line<R: Read>(
+    mut reader: R,
+    mut f: impl FnMut(u64, &[u8]) -> Result<(), IngestError>,
+) -> Result<(), IngestError> {
+    let mut buf = vec![0u8; CHUNK];
+    let mut start = 0usize;
+    let mut end = 0usize;
+    let mut line_no = 0u64;
+    let mut emit = |line_no: u64, mut bytes: &[u8]| {
+        if line_no == 1 {
+            bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+        }
+        let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
+        f(line_no, bytes)
+    };
+    loop {
+        if start > 0 {
+            buf.copy_within(start..end, 0);
+            end -= start;
+            start = 0;
+        }
+        if end == buf.len() {
+            if buf.len() >= MAX_LINE {
+                return Err(IngestError::new(
+                    IngestErrorKind::LineTooLong,
+                    format!(
+                        "line longer than {} MiB (is this a text file?)",
+                        MAX_LINE >> 20
+                    ),
+                )
+                .at_line(line_no + 1));
+            }
+            buf.resize(buf.len() * 2, 0);
+        }
+        let n = loop {
+            match reader.read(&mut buf[end..]) {
+                Ok(n) => break n,
+                Err(e) if e.kind() == ErrorKind::Interrupted => continue,
+                Err(e) => return Err(IngestError::io(&e)),
+            }
+        };
+        if n == 0 {
+            if start < end {
+                line_no += 1;
+                emit(line_no, &buf[start..end])?;
+            }
+            return Ok(());
+        }
+        end += n;
+        while let Some(i) = memchr::memchr(b'\n', &buf[start..end]) {
+            line_no += 1;
+            emit(line_no, &buf[start..start + i])?;
+            start += i + 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A reader that hands out one byte per call, to cross every buffer boundary.
+    struct Trickle<'a>(&'a [u8]);
+    impl Read for Trickle<'_> {
+        fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+            match (self.0.split_first(), out.first_mut()) {
+                (Some((b, rest)), Some(o)) => {
+                    *o = *b;
+                    self.0 = rest;
+                    Ok(1)
+                }
+                _ => Ok(0),
+            }
+        }
+    }
+
+    #[test]
+    fn splits_crlf_bom_and_a_last_line_without_newline() {
+        let text = b"\xEF\xBB\xBFa,b\r\n\r\n1,2\n3,4";
+        let mut got = Vec::new();
+        for_each_line(Trickle(text), |n, l| {
+            got.push((n, String::from_utf8_lossy(l).into_owned()));
+            Ok(())
+        })
+        .unwrap();
+        let want: Vec<(u64, String)> = [(1, "a,b"), (2, ""), (3, "1,2"), (4, "3,4")]
+            .iter()
+            .map(|(n, s)| (*n, s.to_string()))
+            .collect();
+        assert_eq!(got, want);
+    }
+}

@@ -1,0 +1,416 @@
+//! Reading recordings: CSV (`,` `;` tab, decimal comma, header hints, `#` comments), telematics JSON
+//! and raw f32 little-endian, from any `std::io::Read`, into a [`Recording`] with located errors.
+//!
+//! Every path streams: only the decoded f32 samples grow with the file. Units are converted to m/s²
+//! (g = 9.80665 m/s²) and axes mapped to ISO 2631-1 basicentric axes here, so later stages see one
+//! kind of signal.
+
+mod axis_map;
+mod columns;
+mod csv;
+mod error;
+mod json;
+mod lines;
+mod raw;
+mod time;
+mod units;
+
+pub use axis_map::{AxisMap, AxisMapError};
+pub use error::{IngestError, IngestErrorKind};
+pub use time::TimeKind;
+pub use units::{Units, UnknownUnits};
+
+use crate::{Axis, Recording, RecordingError, SampleRate, Warning};
+use serde::{Deserialize, Serialize};
+use std::io::Read;
+use time::TimeChecker;
+
+/// Layout of an uploaded file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub enum Format {
+    #[serde(rename = "csv")]
+    Csv,
+    #[serde(rename = "json")]
+    Json,
+    /// f32 little-endian, x,y,z interleaved, 12 bytes per sample (the HVM200 RAW layout).
+    #[serde(rename = "raw-f32le")]
+    RawF32Le,
+}
+
+impl Format {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Csv => "csv",
+            Self::Json => "json",
+            Self::RawF32Le => "raw-f32le",
+        }
+    }
+
+    /// `.csv`/`.txt`/`.tsv` → csv, `.json` → json, `.bin`/`.raw` → raw-f32le.
+    pub fn from_file_name(name: &str) -> Option<Self> {
+        let ext = name.rsplit_once('.')?.1.to_ascii_lowercase();
+        match ext.as_str() {
+            "csv" | "txt" | "tsv" | "dat" => Some(Self::Csv),
+            "json" => Some(Self::Json),
+            "bin" | "raw" | "f32" => Some(Self::RawF32Le),
+            _ => None,
+        }
+    }
+
+    /// Guess from the first bytes: `{` → JSON, mostly non-text → raw, else CSV.
+    pub fn sniff(prefix: &[u8]) -> Self {
+        let body = prefix.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(prefix);
+        if body.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{') {
+            return Self::Json;
+        }
+        let text = match std::str::from_utf8(body) {
+            Ok(s) => s.len(),
+            // A multi-byte character cut at the end of the prefix is still text.
+            Err(e) if e.error_len().is_none() => e.valid_up_to(),
+            Err(_) => 0,
+        };
+        let control = body
+            .iter()
+            .filter(|&&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r'))
+            .count();
+        if !body.is_empty() && (text + 4 < body.len() || control * 20 > body.len()) {
+            Self::RawF32Le
+        } else {
+            Self::Csv
+        }
+    }
+}
+
+impl std::fmt::Display for Format {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Error of [`Format::from_str`](std::str::FromStr).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown format {0:?}: expected \"csv\", \"json\" or \"raw-f32le\"")]
+pub struct UnknownFormat(pub String);
+
+impl std::str::FromStr for Format {
+    type Err = UnknownFormat;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "csv" | "txt" | "tsv" => Ok(Self::Csv),
+            "json" => Ok(Self::Json),
+            "raw-f32le" | "raw" | "bin" | "f32le" => Ok(Self::RawF32Le),
+            _ => Err(UnknownFormat(s.to_string())),
+        }
+    }
+}
+
+/// What the caller knows about an upload; everything else is read from the file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct IngestOptions {
+    /// `None`: from `file_name`'s extension, else sniffed from the content.
+    pub format: Option<Format>,
+    pub file_name: Option<String>,
+    /// `None`: from header hints or JSON `units`; m/s² with a warning when nothing says.
+    pub units: Option<Units>,
+    /// Needed without a time column and for raw; with timestamps it must agree within 1 %.
+    pub sample_rate: Option<SampleRate>,
+    pub axis_map: AxisMap,
+    /// Irregular timestamps (gaps, jitter) are linearly interpolated onto a uniform grid (with a
+    /// warning) instead of refused. Duplicate and backward times are refused either way.
+    pub resample_irregular: bool,
+    /// Size of the input in bytes if known: lets the parser reserve the sample vectors once.
+    pub size_hint_bytes: Option<u64>,
+}
+
+/// Where the samples came from and what the parser decided.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct SourceInfo {
+    pub format: Format,
+    pub units: Units,
+    /// Data rows (samples) read from the file.
+    pub rows: u64,
+    pub time_column: Option<TimeKind>,
+    /// True when the rate came from the timestamps, false when it was declared.
+    pub sample_rate_inferred: bool,
+    /// ISO 8601 time of the first sample when the file had absolute times.
+    pub start_time: Option<String>,
+    /// Source columns used for x, y, z (before axis mapping).
+    pub columns: Vec<String>,
+    pub warnings: Vec<Warning>,
+}
+
+/// A decoded upload.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decoded {
+    pub recording: Recording,
+    pub source: SourceInfo,
+}
+
+/// Samples of the three source axes, in m/s², with the names of their columns.
+pub(crate) struct Columns {
+    pub samples: [Vec<f32>; 3],
+    pub names: [String; 3],
+}
+
+/// What a CSV time column said, for [`assemble`].
+pub(crate) struct TimeInfo {
+    pub kind: TimeKind,
+    pub checker: TimeChecker,
+    pub field: String,
+    pub column: u64,
+    pub start_unix_s: Option<f64>,
+}
+
+/// Decodes one upload. Never panics on any bytes; every content error is located.
+pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded, IngestError> {
+    let named = options.format.or_else(|| {
+        options
+            .file_name
+            .as_deref()
+            .and_then(Format::from_file_name)
+    });
+    let (format, prefix) = match named {
+        Some(f) => (f, Vec::new()),
+        None => {
+            let mut prefix = Vec::with_capacity(4096);
+            (&mut reader)
+                .take(4096)
+                .read_to_end(&mut prefix)
+                .map_err(|e| IngestError::io(&e))?;
+            (Format::sniff(&prefix), prefix)
+        }
+    };
+    let reader = std::io::Cursor::new(prefix).chain(reader);
+    match format {
+        Format::Csv => {
+            let (columns, units, assumed, time) = csv::read_csv(reader, options)?;
+            assemble(columns, units, assumed, time, None, Format::Csv, options)
+        }
+        Format::Json => {
+            let (columns, units, assumed, rate) = json::read_json(reader, options)?;
+            assemble(columns, units, assumed, None, rate, Format::Json, options)
+        }
+        Format::RawF32Le => {
+            let columns = raw::read_raw(reader, options)?;
+            let units = options.units.unwrap_or(Units::Ms2);
+            assemble(
+                columns,
+                units,
+                options.units.is_none(),
+                None,
+                None,
+                Format::RawF32Le,
+                options,
+            )
+        }
+    }
+}
+
+fn rate_error(e: RecordingError) -> IngestError {
+    IngestError::new(IngestErrorKind::InvalidSampleRate, e.to_string())
+}
+
+/// Rate, interpolation of irregular stamps, axis mapping and the source summary.
+fn assemble(
+    columns: Columns,
+    units: Units,
+    units_assumed: bool,
+    time: Option<TimeInfo>,
+    file_rate_hz: Option<f64>,
+    format: Format,
+    options: &IngestOptions,
+) -> Result<Decoded, IngestError> {
+    let Columns { mut samples, names } = columns;
+    let rows = samples[0].len() as u64;
+    if rows == 0 {
+        return Err(IngestError::empty());
+    }
+    let mut warnings = Vec::new();
+    if units_assumed {
+        warnings.push(Warning::new(
+            "units_assumed",
+            "nothing in the file or the request names the units: m/s² assumed",
+        ));
+    }
+    let declared = options.sample_rate;
+    let mut start_time = None;
+    let mut time_column = None;
+    let (rate, inferred) = match time {
+        Some(mut t) => {
+            time_column = Some(t.kind);
+            start_time = t.start_unix_s.and_then(time::format_unix_s);
+            let spu = t.kind.seconds_per_unit();
+            match t.checker.finish(spu, &t.field, t.column) {
+                None => match declared {
+                    Some(r) => (r, false),
+                    None => {
+                        return Err(IngestError::new(
+                            IngestErrorKind::SampleRateRequired,
+                            "a single timestamped row: the sample rate cannot be inferred; declare it",
+                        ));
+                    }
+                },
+                Some(verdict) => {
+                    if let Some(irregular) = verdict.irregular {
+                        if !options.resample_irregular {
+                            return Err(irregular);
+                        }
+                        let times = t.checker.values().unwrap_or_default();
+                        let step_s = declared.map_or(verdict.typical_step_s, |r| r.period_s());
+                        let rate = SampleRate::new(1.0 / step_s).map_err(rate_error)?;
+                        samples =
+                            interpolate_uniform(&samples, &times, t.checker.first(), spu, step_s);
+                        warnings.push(Warning::new(
+                            "irregular_timestamps_resampled",
+                            format!(
+                                "{irregular}; the samples were linearly interpolated onto a uniform \
+                                 {:.4} Hz grid",
+                                rate.hz()
+                            ),
+                        ));
+                        (rate, declared.is_none())
+                    } else {
+                        let rate = SampleRate::new(verdict.rate_hz).map_err(rate_error)?;
+                        match declared {
+                            Some(d) if (d.hz() - rate.hz()).abs() > 0.01 * rate.hz() => {
+                                return Err(IngestError::new(
+                                    IngestErrorKind::SampleRateMismatch,
+                                    format!(
+                                        "the declared sample rate {} Hz disagrees with the timestamps \
+                                         ({:.4} Hz) by more than 1 %",
+                                        d.hz(),
+                                        rate.hz()
+                                    ),
+                                )
+                                .with_field(t.field.clone()));
+                            }
+                            // Within 1 %: the declared (nominal) rate wins over clock drift.
+                            Some(d) => (d, false),
+                            None => (rate, true),
+                        }
+                    }
+                }
+            }
+        }
+        None => match (declared, file_rate_hz) {
+            (Some(d), _) => (d, false),
+            (None, Some(hz)) => (SampleRate::new(hz).map_err(rate_error)?, false),
+            (None, None) => {
+                return Err(IngestError::new(
+                    IngestErrorKind::SampleRateRequired,
+                    "the file has no time column: declare the sample rate",
+                ));
+            }
+        },
+    };
+    // ISO axis = ±source axis.
+    let mut taken: [Option<Vec<f32>>; 3] = samples.map(Some);
+    let mut iso: [Vec<f32>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    let mut used_names = Vec::with_capacity(3);
+    for axis in Axis::ALL {
+        let (src, negate) = options.axis_map.source(axis);
+        let mut v = taken[src.index()].take().unwrap_or_default();
+        if negate {
+            v.iter_mut().for_each(|s| *s = -*s);
+        }
+        v.shrink_to_fit();
+        iso[axis.index()] = v;
+        used_names.push(names[src.index()].clone());
+    }
+    let [x, y, z] = iso;
+    let recording = Recording::new(rate, x, y, z).map_err(|e| match e {
+        RecordingError::Empty => IngestError::empty(),
+        other => IngestError::new(IngestErrorKind::NonFinite, other.to_string()),
+    })?;
+    Ok(Decoded {
+        recording,
+        source: SourceInfo {
+            format,
+            units,
+            rows,
+            time_column,
+            sample_rate_inferred: inferred,
+            start_time,
+            columns: used_names,
+            warnings,
+        },
+    })
+}
+
+/// Linear interpolation of irregularly stamped samples onto t_k = k·step (from the first stamp).
+fn interpolate_uniform(
+    samples: &[Vec<f32>; 3],
+    times: &[f64],
+    first: f64,
+    seconds_per_unit: f64,
+    step_s: f64,
+) -> [Vec<f32>; 3] {
+    let n = times.len().min(samples[0].len());
+    let span_s = times
+        .get(n.saturating_sub(1))
+        .map_or(0.0, |t| (t - first) * seconds_per_unit);
+    let m = (span_s / step_s + 1e-9).floor().max(0.0) as usize + 1;
+    let mut out: [Vec<f32>; 3] = [
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+    ];
+    let mut j = 0usize;
+    for k in 0..m {
+        let t = k as f64 * step_s;
+        while j + 1 < n
+            && times
+                .get(j + 1)
+                .is_some_and(|&tj| (tj - first) * seconds_per_unit < t)
+        {
+            j += 1;
+        }
+        let t0 = (times.get(j).copied().unwrap_or(first) - first) * seconds_per_unit;
+        let t1 = (times.get(j + 1).copied().unwrap_or(first) - first) * seconds_per_unit;
+        let w = if t1 > t0 {
+            ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        for (o, s) in out.iter_mut().zip(samples) {
+            let a = f64::from(s.get(j).copied().unwrap_or(0.0));
+            let b = f64::from(s.get(j + 1).copied().unwrap_or(a as f32));
+            o.push((a + w * (b - a)) as f32);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_parse_and_serialise() {
+        assert_eq!("raw-f32le".parse::<Format>(), Ok(Format::RawF32Le));
+        assert_eq!(
+            serde_json::to_string(&Format::RawF32Le).unwrap(),
+            "\"raw-f32le\""
+        );
+        assert_eq!(Format::from_file_name("a/b.JSON"), Some(Format::Json));
+        assert_eq!(Format::from_file_name("rec.bin"), Some(Format::RawF32Le));
+        assert_eq!(Format::from_file_name("rec"), None);
+        assert_eq!(Format::sniff(b"  {\"x\":[]}"), Format::Json);
+        assert_eq!(Format::sniff(b"t,x,y,z\n0,1,2,3\n"), Format::Csv);
+        assert_eq!(
+            Format::sniff(&[0x00, 0x00, 0x80, 0x3f, 0x01, 0x02, 0xff, 0xfe]),
+            Format::RawF32Le
+        );
+    }
+
+    #[test]
+    fn interpolation_fills_a_gap_on_the_line() {
+        let times = [0.0, 1.0, 3.0, 4.0];
+        let s = [vec![0.0, 1.0, 3.0, 4.0], vec![0.0; 4], vec![1.0; 4]];
+        let out = interpolate_uniform(&s, &times, 0.0, 1.0, 1.0);
+        assert_eq!(out[0], vec![0.0, 1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(out[2], vec![1.0; 5]);
+    }
+}
