@@ -7,6 +7,8 @@
 pub mod axes;
 /// Exposure (daily hours, days per year, working life) and subject (age, body mass) inputs, parsed.
 pub mod exposure;
+/// ISO 2631-1:1997 weightings (Wk, Wd, Wc), a_w, MTVV, VDV, A(8) and Directive 2002/44/EC classes.
+pub mod iso2631_1;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
 
