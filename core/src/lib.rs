@@ -7,8 +7,12 @@
 pub mod axes;
 /// Exposure (daily hours, days per year, working life) and subject (age, body mass) inputs, parsed.
 pub mod exposure;
+/// Ayari et al. Injury Risk Factor: IRF = 100·σ/σ_u(age), from the seat peak (Eq. 2) or the model's L5/S1 force.
+pub mod irf;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
+/// The 4-body lumped spine model: parameters, state space, RK4 and exact step, forces, modes, FRFs.
+pub mod spine;
 
 pub use axes::{Axis, Warning, Xyz};
 pub use exposure::{BodyMass, Exposure, ExposureError, ExposureInput, Subject, SubjectInput};

@@ -1,0 +1,260 @@
+//! The 4-body lumped spine model (seed 000: pelvis, lower torso, upper torso, head/neck on springs and
+//! dampers, seat acceleration in, body motions and seat/L5/S1 compression forces out), integrated with RK4
+//! as in the seed or with the exact first-order-hold step.
+//!
+//! Default parameters: Boileau & Rakheja (1998), see [`ModelParams::boileau_rakheja_1998`]. The model's
+//! accelerations are not the ISO 2631-5 network's and must not feed S_ed; its forces feed the IRF.
+
+pub mod exact;
+pub mod forces;
+pub mod frfs;
+pub mod modal;
+pub mod model;
+pub mod params;
+pub mod rk4;
+pub mod series;
+
+pub use forces::{BodySummary, Extremes, ForceSummary};
+pub use frfs::{Frf, FrfPoint, frequency_response, frequency_response_curve};
+pub use modal::{ComplexPole, Modal, Poles, modal};
+pub use params::{Body, MassScaling, ModelParams, ModelParamsInput};
+pub use series::Series;
+
+use crate::exposure::BodyMass;
+use crate::recording::SampleRate;
+use exact::ExactStep;
+use forces::{Sample, Tracker};
+use model::{State, StateSpace};
+use rk4::Rk4;
+use serde::{Deserialize, Serialize};
+
+/// What was wrong with a model run's inputs, or the run itself.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SpineError {
+    #[error("spine model parameters: {0}")]
+    InvalidParams(String),
+    #[error("spine model options: {0}")]
+    InvalidOptions(String),
+    #[error("the seat acceleration is empty: no samples")]
+    EmptyInput,
+    #[error("seat acceleration sample {index} is not a finite number")]
+    NonFiniteInput { index: usize },
+    #[error(
+        "the {integrator:?} integration diverged (step {step_s} s): RK4 needs h ≤ 2.07 ms on this model; \
+         leave sub-stepping on"
+    )]
+    Diverged { integrator: Integrator, step_s: f64 },
+}
+
+/// Time integration scheme.
+#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Classical RK4 (the seed's), sub-stepped to h ≤ 1 ms with linear input interpolation.
+    #[default]
+    Rk4,
+    /// Exact matrix-exponential step for piecewise-linear input (linear contact only).
+    Exact,
+}
+
+/// Buttock–seat contact law.
+#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum SeatContact {
+    /// The seat element is linear and may pull (negative F_0 is flagged, its duration reported).
+    #[default]
+    Linear,
+    /// The seat can only push: while the linear element would pull, F_0 = 0 (lift-off, then landing).
+    /// Non-linear, so always integrated with RK4.
+    CompressionOnly,
+}
+
+/// How to run the model.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(default, deny_unknown_fields)]
+pub struct SpineOptions {
+    pub integrator: Integrator,
+    pub contact: SeatContact,
+    pub scaling: MassScaling,
+    pub params: ModelParams,
+    /// RK4's largest sub-step, s (default 1 ms). `f64::INFINITY` turns sub-stepping off, one RK4 step per
+    /// sample: only to demonstrate the instability above 2.07 ms.
+    pub rk4_max_step_s: f64,
+}
+
+impl Default for SpineOptions {
+    fn default() -> Self {
+        Self {
+            integrator: Integrator::default(),
+            contact: SeatContact::default(),
+            scaling: MassScaling::default(),
+            params: ModelParams::default(),
+            rk4_max_step_s: rk4::MAX_STEP_S,
+        }
+    }
+}
+
+/// The report's `spine` section.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct SpineReport {
+    /// Parameter set name, e.g. "boileau-rakheja-1998".
+    pub model: String,
+    pub body_mass_kg: f64,
+    pub mass_scaling: MassScaling,
+    /// The integrator actually used (RK4 when contact is compression-only).
+    pub integrator: Integrator,
+    pub contact: SeatContact,
+    /// Integration step h, s (RK4: the sub-step).
+    pub step_s: f64,
+    pub sub_steps_per_sample: u32,
+    /// Undamped natural frequencies eig(K, M) of the scaled model, Hz.
+    pub natural_frequencies_hz: Vec<f64>,
+    pub poles: Poles,
+    pub seated_mass_kg: f64,
+    pub mass_above_l5s1_kg: f64,
+    pub seat_force_n: ForceSummary,
+    pub l5s1_force_n: ForceSummary,
+    /// Bottom-up: pelvis, lower_torso, upper_torso, head_neck (absolute acceleration, dynamic part).
+    pub bodies: Vec<BodySummary>,
+    /// Time the linear seat element spends in tension (linear contact) or off the seat (compression-only), s.
+    pub seat_contact_lost_s: f64,
+    /// Whether the linear seat element would pull at any sample (F_0 < 0).
+    pub negative_seat_force: bool,
+}
+
+/// A model run: the full-rate series and the summary.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation {
+    pub series: Series,
+    pub summary: SpineReport,
+}
+
+/// Runs the model on `seat_z_ms2` (gravity-removed seat z acceleration, m/s², z up), starting at rest in
+/// static equilibrium, with the parameter set scaled to `body_mass`.
+pub fn simulate(
+    seat_z_ms2: &[f32],
+    fs: SampleRate,
+    body_mass: BodyMass,
+    options: &SpineOptions,
+) -> Result<Simulation, SpineError> {
+    let mut series = Series::with_capacity(fs.hz(), seat_z_ms2.len());
+    let summary = run(seat_z_ms2, fs, body_mass, options, |u, s| {
+        series.seat_z_ms2.push(u as f32);
+        let [a0, a1, a2, a3] = s.acceleration_ms2;
+        series.pelvis_z_ms2.push(a0 as f32);
+        series.lower_torso_z_ms2.push(a1 as f32);
+        series.upper_torso_z_ms2.push(a2 as f32);
+        series.head_neck_z_ms2.push(a3 as f32);
+        series.seat_force_n.push(s.seat_force_n as f32);
+        series.l5s1_force_n.push(s.l5s1_force_n as f32);
+    })?;
+    Ok(Simulation { series, summary })
+}
+
+/// As [`simulate`] but keeps no series: `l5s1_force_n` receives each sample's total L5/S1 force (N) in
+/// order, e.g. for [`crate::irf::ModelRoute::push`], so an 8-hour record needs no 800 MB of series.
+pub fn simulate_summary(
+    seat_z_ms2: &[f32],
+    fs: SampleRate,
+    body_mass: BodyMass,
+    options: &SpineOptions,
+    mut l5s1_force_n: impl FnMut(f64),
+) -> Result<SpineReport, SpineError> {
+    run(seat_z_ms2, fs, body_mass, options, |_, s| {
+        l5s1_force_n(s.l5s1_force_n)
+    })
+}
+
+fn run(
+    input: &[f32],
+    fs: SampleRate,
+    body_mass: BodyMass,
+    options: &SpineOptions,
+    sink: impl FnMut(f64, &Sample),
+) -> Result<SpineReport, SpineError> {
+    if input.is_empty() {
+        return Err(SpineError::EmptyInput);
+    }
+    if let Some(index) = input.iter().position(|v| !v.is_finite()) {
+        return Err(SpineError::NonFiniteInput { index });
+    }
+    let max_step = options.rk4_max_step_s;
+    if max_step.is_nan() || max_step <= 0.0 {
+        return Err(SpineError::InvalidOptions(format!(
+            "rk4_max_step_s must be above 0 s, got {max_step}"
+        )));
+    }
+    let params = options.params.scaled(body_mass, options.scaling);
+    let ss = StateSpace::new(&params);
+    let dt = fs.period_s();
+    let compression_only = options.contact == SeatContact::CompressionOnly;
+    let integrator = if compression_only {
+        Integrator::Rk4
+    } else {
+        options.integrator
+    };
+    let (step_s, sub_steps, x_end, tracker) = match integrator {
+        Integrator::Rk4 => {
+            let n = rk4::sub_steps(dt, max_step);
+            let rk = Rk4::new(&ss, dt, n, compression_only);
+            let (x, t) = integrate(input, &ss, compression_only, |x, a, b| rk.step(x, a, b), sink);
+            (rk.h_s(), n, x, t)
+        }
+        Integrator::Exact => {
+            let ex = ExactStep::new(&ss.a, &ss.b, dt);
+            let (x, t) = integrate(input, &ss, false, |x, a, b| ex.step(x, a, b), sink);
+            (dt, 1, x, t)
+        }
+    };
+    if !x_end.iter().all(|v| v.is_finite()) {
+        return Err(SpineError::Diverged { integrator, step_s });
+    }
+    let names = params.bodies().each_ref().map(|b| b.name.as_str());
+    let (seat_force_n, l5s1_force_n, bodies, lost) = tracker.finish(&ss, names, dt);
+    let modal = modal::modal(&params);
+    Ok(SpineReport {
+        model: params.name().to_owned(),
+        body_mass_kg: body_mass.kg(),
+        mass_scaling: options.scaling,
+        integrator,
+        contact: options.contact,
+        step_s,
+        sub_steps_per_sample: sub_steps,
+        natural_frequencies_hz: modal.natural_frequencies_hz,
+        poles: modal.poles,
+        seated_mass_kg: params.seated_mass_kg(),
+        mass_above_l5s1_kg: params.mass_above_l5s1_kg(),
+        seat_force_n,
+        l5s1_force_n,
+        bodies,
+        seat_contact_lost_s: lost as f64 * dt,
+        negative_seat_force: lost > 0,
+    })
+}
+
+/// Samples the outputs at each input instant, then steps to the next one (input linear in between).
+#[inline(always)]
+fn integrate(
+    input: &[f32],
+    ss: &StateSpace,
+    compression_only: bool,
+    step: impl Fn(&mut State, f64, f64),
+    mut sink: impl FnMut(f64, &Sample),
+) -> (State, Tracker) {
+    let mut x = State::zeros();
+    let mut tracker = Tracker::new();
+    let mut it = input.iter().map(|&v| f64::from(v)).enumerate().peekable();
+    while let Some((i, u0)) = it.next() {
+        let s = forces::sample(ss, &x, compression_only);
+        tracker.push(i, &s);
+        sink(u0, &s);
+        if let Some(&(_, u1)) = it.peek() {
+            step(&mut x, u0, u1);
+        }
+    }
+    (x, tracker)
+}
