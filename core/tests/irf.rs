@@ -81,7 +81,11 @@ fn eq_8_from_the_density_law() {
     // at the ends of the range Eq. 8 and the density law agree to 0.2 m/s²
     for age in [25.0, 65.0] {
         let eq8 = -0.15 * age + 11.48;
-        assert!((a30_ms2(age) - eq8).abs() < 0.2, "{age}: {} vs Eq. 8 {eq8}", a30_ms2(age));
+        assert!(
+            (a30_ms2(age) - eq8).abs() < 0.2,
+            "{age}: {} vs Eq. 8 {eq8}",
+            a30_ms2(age)
+        );
     }
     // A_30 gives IRF 30 % by construction of Eq. 2
     for age in ages {
@@ -112,7 +116,11 @@ fn density_is_piecewise_linear_through_the_papers_points() {
         (15.0, 0.335),
         (75.0, 0.155),
     ] {
-        assert!((density_g_cm3(age) - rho).abs() < 1e-12, "{age}: {}", density_g_cm3(age));
+        assert!(
+            (density_g_cm3(age) - rho).abs() < 1e-12,
+            "{age}: {}",
+            density_g_cm3(age)
+        );
     }
     assert_eq!(density_g_cm3(200.0), irf::MIN_DENSITY_G_CM3);
     assert!((sigma_u_mpa(25.0) - 3.0 * (0.30f64 / 0.23).powi(2)).abs() < 1e-12);
@@ -124,7 +132,13 @@ fn density_is_piecewise_linear_through_the_papers_points() {
 #[test]
 fn model_route_on_a_silent_record_is_the_static_stress() {
     let fs = SampleRate::new(1000.0).unwrap();
-    let sim = simulate(&[0.0; 200], fs, BodyMass::default(), &SpineOptions::default()).unwrap();
+    let sim = simulate(
+        &[0.0; 200],
+        fs,
+        BodyMass::default(),
+        &SpineOptions::default(),
+    )
+    .unwrap();
     let s = subject(65.0);
     let r = irf::evaluate(0.0, &sim.series.l5s1_force_n, fs, &s, &IrfParams::default());
     // by hand: F = g (8.62 + 28.49 + 5.31) kg, σ = F cos 15° / 1500 mm², σ_u(65) = 3 (0.18/0.23)² MPa
@@ -132,7 +146,10 @@ fn model_route_on_a_silent_record_is_the_static_stress() {
     let stress = force * (15.0f64).to_radians().cos() / 1500.0;
     let su = 3.0 * (0.18f64 / 0.23).powi(2);
     let m = r.model.clone().unwrap();
-    println!("static L5/S1 stress {stress:.4} MPa (paper: 0.26), IRF {:.3} %", m.max_percent);
+    println!(
+        "static L5/S1 stress {stress:.4} MPa (paper: 0.26), IRF {:.3} %",
+        m.max_percent
+    );
     assert!((m.max_stress_mpa / stress - 1.0).abs() < 1e-6);
     assert!((m.max_percent / (100.0 * stress / su) - 1.0).abs() < 1e-6);
     assert!((m.static_stress_mpa / stress - 1.0).abs() < 1e-6);
@@ -176,7 +193,11 @@ fn peaks_above_30_percent_are_counted_once_per_excursion() {
     assert!((m.max_stress_mpa - max).abs() < 1e-12);
     assert!((m.max_percent - 100.0 * max / 3.0).abs() < 1e-10);
     // no force series: no model route
-    assert!(irf::evaluate(1.0, &[], fs, &subject(45.0), &IrfParams::default()).model.is_none());
+    assert!(
+        irf::evaluate(1.0, &[], fs, &subject(45.0), &IrfParams::default())
+            .model
+            .is_none()
+    );
 }
 
 #[test]
@@ -185,7 +206,11 @@ fn streaming_route_equals_the_series_route() {
     let input: Vec<f32> = (0..3000)
         .map(|i| {
             let t = i as f64 / 1000.0 - 1.0;
-            if (0.0..0.1).contains(&t) { (25.0 * (std::f64::consts::PI * t / 0.1).sin()) as f32 } else { 0.0 }
+            if (0.0..0.1).contains(&t) {
+                (25.0 * (std::f64::consts::PI * t / 0.1).sin()) as f32
+            } else {
+                0.0
+            }
         })
         .collect();
     let s = subject(60.0);
@@ -198,7 +223,10 @@ fn streaming_route_equals_the_series_route() {
     let streamed = route.finish(summary.l5s1_force_n.static_n).unwrap();
     let m = from_series.model.unwrap();
     assert_eq!(streamed.peaks_above_30, m.peaks_above_30);
-    assert!(m.peaks_above_30 >= 1, "a 25 m/s² shock at 60 years passes 30 %");
+    assert!(
+        m.peaks_above_30 >= 1,
+        "a 25 m/s² shock at 60 years passes 30 %"
+    );
     assert!((streamed.max_stress_mpa / m.max_stress_mpa - 1.0).abs() < 1e-6);
     assert_eq!(streamed.time_above_30_s, m.time_above_30_s);
 }

@@ -87,8 +87,14 @@ fn rk4_sub_stepped_agrees_with_the_exact_step() {
             &to_f64(&ex.series.head_neck_z_ms2),
         );
         println!("fs {fs}: l5s1 {d_force:.2e}, head {d_head:.2e}");
-        assert!(d_force < 1e-4, "l5s1 force differs by {d_force:e} at {fs} Hz");
-        assert!(d_head < 1e-4, "head acceleration differs by {d_head:e} at {fs} Hz");
+        assert!(
+            d_force < 1e-4,
+            "l5s1 force differs by {d_force:e} at {fs} Hz"
+        );
+        assert!(
+            d_head < 1e-4,
+            "head acceleration differs by {d_head:e} at {fs} Hz"
+        );
         // not trivially equal: the responses are real
         assert!(f_ex.iter().fold(0.0f64, |m, v| m.max(v.abs())) > 50.0);
     }
@@ -104,8 +110,14 @@ fn check_identities(s: &Series) {
         let f1: f64 = (1..4).map(|b| M_KG[b] * (a[b] + G_MS2)).sum();
         let seat = f64::from(s.seat_force_n[i]);
         let l5s1 = f64::from(s.l5s1_force_n[i]);
-        assert!((seat - f0).abs() < tol(f0), "sample {i}: F_0 {seat} vs Σ m(z''+g) {f0}");
-        assert!((l5s1 - f1).abs() < tol(f1), "sample {i}: F_1 {l5s1} vs Σ_{{i≥1}} m(z''+g) {f1}");
+        assert!(
+            (seat - f0).abs() < tol(f0),
+            "sample {i}: F_0 {seat} vs Σ m(z''+g) {f0}"
+        );
+        assert!(
+            (l5s1 - f1).abs() < tol(f1),
+            "sample {i}: F_1 {l5s1} vs Σ_{{i≥1}} m(z''+g) {f1}"
+        );
     }
 }
 
@@ -138,7 +150,10 @@ fn a_silent_record_carries_the_static_weight() {
     assert_eq!(sim.summary.seat_contact_lost_s, 0.0);
     assert!(!sim.summary.negative_seat_force);
     let json = serde_json::to_value(&sim.summary).unwrap();
-    assert_eq!(json["seat_force_n"]["static"], serde_json::json!(seat_static));
+    assert_eq!(
+        json["seat_force_n"]["static"],
+        serde_json::json!(seat_static)
+    );
     assert_eq!(json["integrator"], "rk4");
     assert_eq!(json["model"], "boileau-rakheja-1998");
 }
@@ -175,7 +190,10 @@ fn default_model_falls_in_the_human_data_envelopes() {
     assert_eq!(m.poles.complex.len(), 2);
     assert_eq!(m.poles.real_s.len(), 4);
     let fastest = m.poles.real_s.iter().fold(0.0f64, |a, &s| a.min(s));
-    assert!((fastest + 1343.0).abs() < 2.0, "fastest real pole {fastest}");
+    assert!(
+        (fastest + 1343.0).abs() < 2.0,
+        "fastest real pole {fastest}"
+    );
 }
 
 /// Amplitude of the component at f_hz over a whole number of cycles at the end of the record.
@@ -212,7 +230,10 @@ fn a_steady_sine_reproduces_the_frequency_response() {
             ] {
                 let e = (time / freq - 1.0).abs();
                 println!("{f_hz} Hz {integrator:?} {what}: time {time:.5}, frf {freq:.5}, {e:.1e}");
-                assert!(e < 0.01, "{what} at {f_hz} Hz: time domain {time}, FRF {freq}");
+                assert!(
+                    e < 0.01,
+                    "{what} at {f_hz} Hz: time domain {time}, FRF {freq}"
+                );
             }
         }
     }
@@ -242,7 +263,11 @@ fn rk4_without_sub_stepping_diverges_at_2_1_ms() {
     assert!(stable.summary.l5s1_force_n.max < 1000.0);
     let last_second = &stable.series.l5s1_force_n[stable.series.len() - 476..];
     let static_n = stable.summary.l5s1_force_n.static_n;
-    assert!(last_second.iter().all(|&f| (f64::from(f) - static_n).abs() < 1e-3));
+    assert!(
+        last_second
+            .iter()
+            .all(|&f| (f64::from(f) - static_n).abs() < 1e-3)
+    );
     // long enough, the state overflows and the run is refused
     let long = half_sine(fs, (60.0 * fs) as usize, 0.1, 0.05, 5.0);
     assert!(matches!(
@@ -282,7 +307,10 @@ fn masses_only_scaling_shifts_frequencies_by_root_mass_ratio() {
         let q = p.scaled(mass(kg), MassScaling::MassesOnly);
         let expect = (75.0f64 / kg).sqrt();
         for (a, b) in modal(&q).natural_frequencies_hz.iter().zip(&base) {
-            assert!((a / b - expect).abs() < 1e-9, "{kg} kg: {a} vs {b}·{expect}");
+            assert!(
+                (a / b - expect).abs() < 1e-9,
+                "{kg} kg: {a} vs {b}·{expect}"
+            );
         }
     }
     // and through simulate: the report's frequencies follow the rule asked for
@@ -319,7 +347,11 @@ fn compression_only_contact_lets_the_occupant_fall_freely() {
     check_identities(&free.series);
     // free fall: every body accelerates at −g and the spine unloads (closed form)
     let end = free.series.len() - 1;
-    assert!(free.series.l5s1_force_n[end].abs() < 0.5, "F_L5S1 {}", free.series.l5s1_force_n[end]);
+    assert!(
+        free.series.l5s1_force_n[end].abs() < 0.5,
+        "F_L5S1 {}",
+        free.series.l5s1_force_n[end]
+    );
     for b in 0..4 {
         let a = f64::from(free.series.body_acceleration_ms2(b).unwrap()[end]);
         assert!((a + G_MS2).abs() < 0.01, "body {b}: {a}");
@@ -332,9 +364,13 @@ fn summary_only_run_matches_the_full_run() {
     let input = half_sine(fs, 1500, 0.2, 0.05, 9.0);
     let full = run(&input, fs, &SpineOptions::default());
     let mut forces = Vec::new();
-    let summary = simulate_summary(&input, rate(fs), mass(75.0), &SpineOptions::default(), |f| {
-        forces.push(f as f32)
-    })
+    let summary = simulate_summary(
+        &input,
+        rate(fs),
+        mass(75.0),
+        &SpineOptions::default(),
+        |f| forces.push(f as f32),
+    )
     .unwrap();
     assert_eq!(summary, full.summary);
     assert_eq!(forces, full.series.l5s1_force_n);

@@ -201,7 +201,13 @@ fn run(
         Integrator::Rk4 => {
             let n = rk4::sub_steps(dt, max_step);
             let rk = Rk4::new(&ss, dt, n, compression_only);
-            let (x, t) = integrate(input, &ss, compression_only, |x, a, b| rk.step(x, a, b), sink);
+            let (x, t) = integrate(
+                input,
+                &ss,
+                compression_only,
+                |x, a, b| rk.step(x, a, b),
+                sink,
+            );
             (rk.h_s(), n, x, t)
         }
         Integrator::Exact => {

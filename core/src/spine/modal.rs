@@ -86,7 +86,9 @@ pub fn modal(params: &ModelParams) -> Modal {
             out.poles.real_s.push(s.re);
         }
     }
-    out.poles.complex.sort_by(|a, b| a.f_n_hz.total_cmp(&b.f_n_hz));
+    out.poles
+        .complex
+        .sort_by(|a, b| a.f_n_hz.total_cmp(&b.f_n_hz));
     out.poles.real_s.sort_by(|a, b| b.total_cmp(a));
     out
 }

@@ -138,7 +138,11 @@ impl ModelParams {
                 return Err(at("k_below_n_m", b.k_below_n_m, "finite and non-negative"));
             }
             if !(b.c_below_ns_m.is_finite() && b.c_below_ns_m >= 0.0) {
-                return Err(at("c_below_ns_m", b.c_below_ns_m, "finite and non-negative"));
+                return Err(at(
+                    "c_below_ns_m",
+                    b.c_below_ns_m,
+                    "finite and non-negative",
+                ));
             }
         }
         let p = Self {
