@@ -20,6 +20,10 @@ use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report};
 use crate::spine::{self, Series, SpineOptions};
 
+
+/// Named in the ISO 2631-5 conventions (see `condition::resample`).
+const RESAMPLER: &str = "Kaiser-windowed-sinc polyphase FIR (≥ 60 dB stopband from 80 Hz, zero delay)";
+
 /// How to assess; `AssessmentOptions::new` gives the documented defaults.
 #[derive(Clone, Debug)]
 pub struct AssessmentOptions {
@@ -85,14 +89,24 @@ pub fn assess(
     let iso2631_5 = evaluate_iso2631_5(&rec, options, &mut warnings);
     progress(0.45);
 
-    let simulation = spine::simulate(rec.axis(Axis::Z), rec.rate(), options.subject.body_mass(), &options.spine)?;
-    progress(0.85);
-
+    // The IRF's model route needs every L5/S1 force sample; without a series it is accumulated on the fly
+    // so an 8-hour record does not hold 800 MB of model output.
     let peak_seat_z_ms2 = rec.axis(Axis::Z).iter().fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
-    let irf = irf::evaluate(
+    let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
+    let body_mass = options.subject.body_mass();
+    let (spine_report, series) = if options.keep_series {
+        let simulation = spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine)?;
+        simulation.series.l5s1_force_n.iter().for_each(|&f| route.push(f64::from(f)));
+        (simulation.summary, Some(simulation.series))
+    } else {
+        let summary =
+            spine::simulate_summary(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine, |f| route.push(f))?;
+        (summary, None)
+    };
+    progress(0.9);
+    let irf = irf::report(
         peak_seat_z_ms2,
-        &simulation.series.l5s1_force_n,
-        rec.rate(),
+        route.finish(spine_report.l5s1_force_n.static_n),
         &options.subject,
         &options.irf,
     );
@@ -112,13 +126,10 @@ pub fn assess(
         exposure: ExposureSection::new(&options.exposure, &options.subject),
         iso2631_1,
         iso2631_5,
-        spine: Some(simulation.summary),
+        spine: Some(spine_report),
         irf: Some(irf),
     };
-    Ok(Assessment {
-        report,
-        series: options.keep_series.then_some(simulation.series),
-    })
+    Ok(Assessment { report, series })
 }
 
 /// ISO 2631-5:2004 defines its lumbar models at 160 Hz only: resample to it, and omit the section below it.
@@ -151,8 +162,12 @@ fn evaluate_iso2631_5(
     };
     match iso2631_5::evaluate(at_160, &options.exposure) {
         Ok(mut section) => {
-            section.conventions.gravity_removal = options.gravity_removal;
-            section.conventions.resampler = condition::RESAMPLER.to_string();
+            section.conventions.gravity_removal = Some(options.gravity_removal.as_str().to_owned());
+            section.conventions.resampler = Some(if rec.rate() == model_rate {
+                "none: recorded at 160 Hz".to_owned()
+            } else {
+                format!("{RESAMPLER} from {} Hz", rec.rate().hz())
+            });
             Some(section)
         }
         Err(e) => {

@@ -67,7 +67,7 @@ fn a_gravity_offset_changes_no_figure() {
     let (c1, d1) = (clean.iso2631_1.as_ref().unwrap(), dc.iso2631_1.as_ref().unwrap());
     assert!(rel(d1.a8_ms2, c1.a8_ms2) < 1e-4);
     assert!(rel(d1.vdv_daily_ms175, c1.vdv_daily_ms175) < 1e-4);
-    assert!(rel(d1.axes.z.crest_factor, c1.axes.z.crest_factor) < 1e-3);
+    assert!(rel(d1.axes.z.crest_factor.unwrap(), c1.axes.z.crest_factor.unwrap()) < 1e-3);
     let (cs, ds) = (clean.spine.as_ref().unwrap(), dc.spine.as_ref().unwrap());
     assert!(rel(ds.l5s1_force_n.max, cs.l5s1_force_n.max) < 1e-4);
 }
@@ -98,7 +98,7 @@ fn g_units_equal_ms2_units() {
     let b = decode(g.as_bytes(), &opts).unwrap();
     let ra = report(a.recording, GravityRemoval::Mean);
     let rb = report(b.recording, GravityRemoval::Mean);
-    assert!((rb.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3);
+    assert!((rb.input.offsets_removed_ms2.z - ra.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3);
     assert!(rel(rb.iso2631_5.as_ref().unwrap().s_ed_mpa, ra.iso2631_5.as_ref().unwrap().s_ed_mpa) < 1e-4);
     assert!(rel(rb.iso2631_1.as_ref().unwrap().a8_ms2, ra.iso2631_1.as_ref().unwrap().a8_ms2) < 1e-4);
 }
