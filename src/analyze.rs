@@ -55,10 +55,10 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "KG", default_value_t = 75.0)]
     pub body_mass_kg: f64,
     /// Integrator of the spine model: classical RK4 (sub-stepped to h ≤ 1 ms) or the exact first-order-hold step.
-    #[arg(long, value_name = "rk4|exact", default_value = "rk4")]
+    #[arg(long, value_name = "rk4|exact", default_value = "rk4", value_parser = from_name::<Integrator>)]
     pub integrator: Integrator,
     /// Seat contact of the spine model: linear (may pull; flagged) or compression-only (the occupant lifts off).
-    #[arg(long, value_name = "linear|compression-only", default_value = "linear")]
+    #[arg(long, value_name = "linear|compression-only", default_value = "linear", value_parser = from_name::<SeatContact>)]
     pub seat_contact: SeatContact,
     /// Threshold profile for the daily exposure classes: eu (2002/44/EC) or de (z limit 0.8 m/s²).
     #[arg(long, value_name = "eu|de", default_value = "eu")]
@@ -113,7 +113,9 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         .transpose()
         .map_err(|e| usage(format!("option --sample-rate: {e}")))?;
 
+    let size_hint_bytes = std::fs::metadata(&args.file).ok().map(|m| m.len());
     let ingest = IngestOptions {
+        size_hint_bytes,
         format: args.format,
         file_name: Some(name.clone()),
         units: args.units,
@@ -124,7 +126,8 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
     let decoded = if name == "-" {
         decode(std::io::stdin().lock(), &ingest)
     } else {
-        let file = std::fs::File::open(&args.file).map_err(|e| usage(format!("{name}: cannot open: {e}")))?;
+        let file = std::fs::File::open(&args.file)
+            .map_err(|e| usage(format!("{name}: cannot open: {e}")))?;
         decode(file, &ingest)
     }
     .map_err(|e| usage(format!("{name}: {e}")))?;
@@ -135,21 +138,39 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
     options.spine.integrator = args.integrator;
     options.spine.contact = args.seat_contact;
     options.limits = args.limits.clone();
-    let assessment = assess(decoded.recording, decoded.source.warnings, &options, &mut |_| {})
-        .map_err(|e| usage(format!("{name}: {e}")))?;
+    let assessment = assess(
+        decoded.recording,
+        decoded.source.warnings,
+        &options,
+        &mut |_| {},
+    )
+    .map_err(|e| usage(format!("{name}: {e}")))?;
 
     if let (Some(path), Some(series)) = (&args.series, &assessment.series) {
-        crate::series_csv::write_file(path, series)
-            .map_err(|e| Failure { code: 1, message: format!("{}: cannot write series: {e}", path.display()) })?;
+        crate::series_csv::write_file(path, series).map_err(|e| Failure {
+            code: 1,
+            message: format!("{}: cannot write series: {e}", path.display()),
+        })?;
     }
     let json = if args.pretty {
         serde_json::to_string_pretty(&assessment.report)
     } else {
         serde_json::to_string(&assessment.report)
     }
-    .map_err(|e| Failure { code: 1, message: format!("cannot encode the report: {e}") })?;
+    .map_err(|e| Failure {
+        code: 1,
+        message: format!("cannot encode the report: {e}"),
+    })?;
     let mut out = std::io::stdout().lock();
-    writeln!(out, "{json}").map_err(|e| Failure { code: 1, message: format!("cannot write the report: {e}") })
+    writeln!(out, "{json}").map_err(|e| Failure {
+        code: 1,
+        message: format!("cannot write the report: {e}"),
+    })
+}
+
+/// Parses an option value by the name the report uses for it (the type's serde spelling).
+fn from_name<T: serde::de::DeserializeOwned>(name: &str) -> Result<T, String> {
+    serde_json::from_value(serde_json::Value::String(name.to_owned())).map_err(|e| e.to_string())
 }
 
 /// Turns a core error "age_start_years: …" into the CLI's spelling "age-start: …".
@@ -164,6 +185,10 @@ fn cli_flag(message: &str) -> String {
     ];
     FIELDS
         .iter()
-        .find_map(|(field, flag)| message.strip_prefix(field).map(|rest| format!("{flag}{rest}")))
+        .find_map(|(field, flag)| {
+            message
+                .strip_prefix(field)
+                .map(|rest| format!("{flag}{rest}"))
+        })
         .unwrap_or_else(|| message.to_string())
 }

@@ -11,12 +11,11 @@ pub fn write_file(path: &Path, series: &Series) -> std::io::Result<()> {
 
 pub fn write<W: Write>(mut out: W, series: &Series) -> std::io::Result<()> {
     writeln!(out, "{}", Series::COLUMNS.join(","))?;
-    for i in 0..series.len() {
-        let row = series.row(i);
-        // f32 samples carry ~7 significant digits; print no more than they hold.
+    for row in series.rows() {
         write!(out, "{:.6}", row[0])?;
+        // The series are f32: print each value's shortest round-trip form, not f64 noise digits.
         for v in &row[1..] {
-            write!(out, ",{v:.7e}")?;
+            write!(out, ",{}", *v as f32)?;
         }
         out.write_all(b"\n")?;
     }

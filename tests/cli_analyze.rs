@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("core/tests/fixtures").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("core/tests/fixtures")
+        .join(name)
 }
 
 fn analyze(args: &[&str]) -> Output {
@@ -16,7 +18,12 @@ fn analyze(args: &[&str]) -> Output {
 }
 
 fn report(out: &Output) -> serde_json::Value {
-    assert!(out.status.success(), "exit {:?}: {}", out.status.code(), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON report")
 }
 
@@ -33,7 +40,11 @@ fn every_example_layout_gives_a_report_with_its_rate() {
         ("mems_logger_400Hz_g_iso8601.csv", 400.0, vec![]),
         ("shimmer_style_900Hz_unixms.csv", 900.0, vec![]),
         ("eu_locale_512Hz_semicolon_decimal_comma.csv", 512.0, vec![]),
-        ("hvm200_style_raw_7161Hz_f32le_xyz.bin", 7161.45833, vec!["--sample-rate", "7161.45833"]),
+        (
+            "hvm200_style_raw_7161Hz_f32le_xyz.bin",
+            7161.45833,
+            vec!["--sample-rate", "7161.45833"],
+        ),
     ];
     for (file, rate, extra) in cases {
         let path = fixture(file).display().to_string();
@@ -55,10 +66,26 @@ fn bad_input_exits_2_naming_the_line() {
     let dir = tempfile::tempdir().unwrap();
     let head = "time_s,ax_m_s2,ay_m_s2,az_m_s2\n0.000,0,0,0\n0.001,0,0,0\n";
     let cases = [
-        ("truncated.csv", format!("{head}0.002,0,0\n0.003,0,0,0\n"), "line 4"),
-        ("text.csv", format!("{head}0.002,0,abc,0\n0.003,0,0,0\n"), "line 4"),
-        ("nan.csv", format!("{head}0.002,0,0,NaN\n0.003,0,0,0\n"), "line 4"),
-        ("duplicate.csv", format!("{head}0.001,0,0,0\n0.002,0,0,0\n"), "line 4"),
+        (
+            "truncated.csv",
+            format!("{head}0.002,0,0\n0.003,0,0,0\n"),
+            "line 4",
+        ),
+        (
+            "text.csv",
+            format!("{head}0.002,0,abc,0\n0.003,0,0,0\n"),
+            "line 4",
+        ),
+        (
+            "nan.csv",
+            format!("{head}0.002,0,0,NaN\n0.003,0,0,0\n"),
+            "line 4",
+        ),
+        (
+            "duplicate.csv",
+            format!("{head}0.001,0,0,0\n0.002,0,0,0\n"),
+            "line 4",
+        ),
         ("empty.csv", String::new(), "empty"),
     ];
     for (name, text, expect) in cases {
@@ -66,7 +93,10 @@ fn bad_input_exits_2_naming_the_line() {
         let out = analyze(&[&path]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
-        assert!(out.stdout.is_empty(), "{name}: a failed run prints no report");
+        assert!(
+            out.stdout.is_empty(),
+            "{name}: a failed run prints no report"
+        );
         assert!(err.contains(expect) && err.contains(name), "{name}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{name}: one line: {err}");
     }
@@ -74,45 +104,76 @@ fn bad_input_exits_2_naming_the_line() {
 
 #[test]
 fn bad_options_exit_2_naming_the_option() {
-    let path = fixture("seatpad_generic_1000Hz_ms2.csv").display().to_string();
+    let path = fixture("seatpad_generic_1000Hz_ms2.csv")
+        .display()
+        .to_string();
     let out = analyze(&[&path, "--exposure-years", "45.5"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("exposure-years"));
     let out = analyze(&[&path, "--age-start", "60", "--exposure-years", "40"]);
-    assert_eq!(out.status.code(), Some(2), "S_u − c ≤ 0 at the end of exposure is refused");
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "S_u − c ≤ 0 at the end of exposure is refused"
+    );
     let out = analyze(&[&path, "--body-mass-kg", "75.0", "--days-per-year", "240.0"]);
     assert!(out.status.success(), "240.0 is accepted like 240");
 }
 
 #[test]
 fn help_documents_every_option_with_its_default() {
-    let out = Command::new(env!("CARGO_BIN_EXE_spinedose")).args(["analyze", "--help"]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_spinedose"))
+        .args(["analyze", "--help"])
+        .output()
+        .unwrap();
     let help = String::from_utf8_lossy(&out.stdout);
     for flag in [
-        "--format", "--units", "--sample-rate", "--gravity-removal", "--daily-exposure-h", "--days-per-year",
-        "--age-start", "--exposure-years", "--age", "--body-mass-kg", "--series",
+        "--format",
+        "--units",
+        "--sample-rate",
+        "--gravity-removal",
+        "--daily-exposure-h",
+        "--days-per-year",
+        "--age-start",
+        "--exposure-years",
+        "--age",
+        "--body-mass-kg",
+        "--series",
     ] {
         assert!(help.contains(flag), "--help lacks {flag}");
     }
-    assert!(help.contains("[default: 8]") && help.contains("[default: 240]") && help.contains("[default: 75]"));
+    assert!(
+        help.contains("[default: 8]")
+            && help.contains("[default: 240]")
+            && help.contains("[default: 75]")
+    );
 }
 
 #[test]
 fn series_has_the_documented_columns_and_one_row_per_sample() {
     let dir = tempfile::tempdir().unwrap();
     let out_csv = dir.path().join("series.csv");
-    let path = fixture("seatpad_generic_1000Hz_ms2.csv").display().to_string();
+    let path = fixture("seatpad_generic_1000Hz_ms2.csv")
+        .display()
+        .to_string();
     let r = report(&analyze(&[&path, "--series", out_csv.to_str().unwrap()]));
     let text = std::fs::read_to_string(&out_csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("t_s,seat_z_ms2,pelvis_z_ms2,lower_torso_z_ms2,upper_torso_z_ms2,head_neck_z_ms2,seat_force_n,l5s1_force_n")
+        Some(
+            "t_s,seat_z_ms2,pelvis_z_ms2,lower_torso_z_ms2,upper_torso_z_ms2,head_neck_z_ms2,seat_force_n,l5s1_force_n"
+        )
     );
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len() as u64, r["input"]["samples"].as_u64().unwrap());
     // The series and the report come from one simulation: the report's L5/S1 maximum is the column's.
     let max_l5s1 = rows.iter().map(|row| row[7]).fold(f64::MIN, f64::max);
     let reported = r["spine"]["l5s1_force_n"]["max"].as_f64().unwrap();
-    assert!((max_l5s1 - reported).abs() / reported < 1e-5, "{max_l5s1} vs {reported}");
+    assert!(
+        (max_l5s1 - reported).abs() / reported < 1e-5,
+        "{max_l5s1} vs {reported}"
+    );
 }

@@ -20,9 +20,9 @@ use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report};
 use crate::spine::{self, Series, SpineOptions};
 
-
 /// Named in the ISO 2631-5 conventions (see `condition::resample`).
-const RESAMPLER: &str = "Kaiser-windowed-sinc polyphase FIR (≥ 60 dB stopband from 80 Hz, zero delay)";
+const RESAMPLER: &str =
+    "Kaiser-windowed-sinc polyphase FIR (≥ 60 dB stopband from 80 Hz, zero delay)";
 
 /// How to assess; `AssessmentOptions::new` gives the documented defaults.
 #[derive(Clone, Debug)]
@@ -77,13 +77,17 @@ pub fn assess(
     let rec = conditioned.recording;
     progress(0.05);
 
-    let iso2631_1 = match iso2631_1::evaluate(&rec, &options.exposure, &options.limits, &mut warnings) {
-        Ok(section) => Some(section),
-        Err(e) => {
-            warnings.push(Warning::new("iso2631_1_omitted", format!("ISO 2631-1 not evaluated: {e}")));
-            None
-        }
-    };
+    let iso2631_1 =
+        match iso2631_1::evaluate(&rec, &options.exposure, &options.limits, &mut warnings) {
+            Ok(section) => Some(section),
+            Err(e) => {
+                warnings.push(Warning::new(
+                    "iso2631_1_omitted",
+                    format!("ISO 2631-1 not evaluated: {e}"),
+                ));
+                None
+            }
+        };
     progress(0.25);
 
     let iso2631_5 = evaluate_iso2631_5(&rec, options, &mut warnings);
@@ -91,16 +95,28 @@ pub fn assess(
 
     // The IRF's model route needs every L5/S1 force sample; without a series it is accumulated on the fly
     // so an 8-hour record does not hold 800 MB of model output.
-    let peak_seat_z_ms2 = rec.axis(Axis::Z).iter().fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
+    let peak_seat_z_ms2 = rec
+        .axis(Axis::Z)
+        .iter()
+        .fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
     let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
     let body_mass = options.subject.body_mass();
     let (spine_report, series) = if options.keep_series {
         let simulation = spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine)?;
-        simulation.series.l5s1_force_n.iter().for_each(|&f| route.push(f64::from(f)));
+        simulation
+            .series
+            .l5s1_force_n
+            .iter()
+            .for_each(|&f| route.push(f64::from(f)));
         (simulation.summary, Some(simulation.series))
     } else {
-        let summary =
-            spine::simulate_summary(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine, |f| route.push(f))?;
+        let summary = spine::simulate_summary(
+            rec.axis(Axis::Z),
+            rec.rate(),
+            body_mass,
+            &options.spine,
+            |f| route.push(f),
+        )?;
         (summary, None)
     };
     progress(0.9);
@@ -171,7 +187,10 @@ fn evaluate_iso2631_5(
             Some(section)
         }
         Err(e) => {
-            warnings.push(Warning::new("iso2631_5_omitted", format!("ISO 2631-5 not evaluated: {e}")));
+            warnings.push(Warning::new(
+                "iso2631_5_omitted",
+                format!("ISO 2631-5 not evaluated: {e}"),
+            ));
             None
         }
     }

@@ -10,15 +10,25 @@ use spinedose_core::{Exposure, G_MS2, Recording, SampleRate, Subject};
 /// 60 s at 1 kHz: broadband-ish vibration plus a few upward and downward shocks, deterministic.
 fn seat_signal(fs: f64) -> [Vec<f32>; 3] {
     let n = (60.0 * fs) as usize;
-    let mut axes = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+    let mut axes = [
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    ];
     for i in 0..n {
         let t = i as f64 / fs;
         let shock = |t0: f64, amp: f64| {
             let u = (t - t0) / 0.08;
-            if (0.0..1.0).contains(&u) { amp * (std::f64::consts::PI * u).sin() } else { 0.0 }
+            if (0.0..1.0).contains(&u) {
+                amp * (std::f64::consts::PI * u).sin()
+            } else {
+                0.0
+            }
         };
-        let x = 0.4 * (2.0 * std::f64::consts::PI * 1.7 * t).sin() + 0.2 * (2.0 * std::f64::consts::PI * 5.3 * t).sin();
-        let y = 0.3 * (2.0 * std::f64::consts::PI * 0.9 * t).sin() + 0.1 * (2.0 * std::f64::consts::PI * 7.1 * t).cos();
+        let x = 0.4 * (2.0 * std::f64::consts::PI * 1.7 * t).sin()
+            + 0.2 * (2.0 * std::f64::consts::PI * 5.3 * t).sin();
+        let y = 0.3 * (2.0 * std::f64::consts::PI * 0.9 * t).sin()
+            + 0.1 * (2.0 * std::f64::consts::PI * 7.1 * t).cos();
         let z = 0.8 * (2.0 * std::f64::consts::PI * 4.2 * t).sin()
             + 0.3 * (2.0 * std::f64::consts::PI * 11.0 * t).sin()
             + shock(10.0, 12.0)
@@ -46,7 +56,9 @@ fn options(removal: GravityRemoval) -> AssessmentOptions {
 }
 
 fn report(rec: Recording, removal: GravityRemoval) -> Report {
-    assess(rec, vec![], &options(removal), &mut |_| {}).unwrap().report
+    assess(rec, vec![], &options(removal), &mut |_| {})
+        .unwrap()
+        .report
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -57,17 +69,35 @@ fn rel(a: f64, b: f64) -> f64 {
 fn a_gravity_offset_changes_no_figure() {
     let clean = report(recording(1000.0, 0.0), GravityRemoval::Mean);
     let dc = report(recording(1000.0, G_MS2 as f32), GravityRemoval::Mean);
-    assert!((dc.input.offsets_removed_ms2.z - clean.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3);
+    assert!(
+        (dc.input.offsets_removed_ms2.z - clean.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3
+    );
     assert_eq!(dc.input.gravity_detected, Some(spinedose_core::Axis::Z));
     assert_eq!(clean.input.gravity_detected, None);
-    let (c5, d5) = (clean.iso2631_5.as_ref().unwrap(), dc.iso2631_5.as_ref().unwrap());
+    let (c5, d5) = (
+        clean.iso2631_5.as_ref().unwrap(),
+        dc.iso2631_5.as_ref().unwrap(),
+    );
     // f32 storage of 9.81 + signal loses ~1e-6 m/s²: far below what would show a missing removal.
-    assert!(rel(d5.s_ed_mpa, c5.s_ed_mpa) < 1e-4, "S_ed {} vs {}", d5.s_ed_mpa, c5.s_ed_mpa);
+    assert!(
+        rel(d5.s_ed_mpa, c5.s_ed_mpa) < 1e-4,
+        "S_ed {} vs {}",
+        d5.s_ed_mpa,
+        c5.s_ed_mpa
+    );
     assert!(rel(d5.r, c5.r) < 1e-4);
-    let (c1, d1) = (clean.iso2631_1.as_ref().unwrap(), dc.iso2631_1.as_ref().unwrap());
+    let (c1, d1) = (
+        clean.iso2631_1.as_ref().unwrap(),
+        dc.iso2631_1.as_ref().unwrap(),
+    );
     assert!(rel(d1.a8_ms2, c1.a8_ms2) < 1e-4);
     assert!(rel(d1.vdv_daily_ms175, c1.vdv_daily_ms175) < 1e-4);
-    assert!(rel(d1.axes.z.crest_factor.unwrap(), c1.axes.z.crest_factor.unwrap()) < 1e-3);
+    assert!(
+        rel(
+            d1.axes.z.crest_factor.unwrap(),
+            c1.axes.z.crest_factor.unwrap()
+        ) < 1e-3
+    );
     let (cs, ds) = (clean.spine.as_ref().unwrap(), dc.spine.as_ref().unwrap());
     assert!(rel(ds.l5s1_force_n.max, cs.l5s1_force_n.max) < 1e-4);
 }
@@ -77,7 +107,10 @@ fn leaving_gravity_in_is_visible() {
     let kept = report(recording(1000.0, G_MS2 as f32), GravityRemoval::None);
     let removed = report(recording(1000.0, G_MS2 as f32), GravityRemoval::Mean);
     assert_eq!(kept.input.offsets_removed_ms2.z, 0.0);
-    let (k, r) = (kept.iso2631_5.unwrap().s_ed_mpa, removed.iso2631_5.unwrap().s_ed_mpa);
+    let (k, r) = (
+        kept.iso2631_5.unwrap().s_ed_mpa,
+        removed.iso2631_5.unwrap().s_ed_mpa,
+    );
     // The z response never crosses zero without removal, so S_ed grows markedly (reference: roughly doubles).
     assert!(k > 1.3 * r, "S_ed with gravity left in {k} vs removed {r}");
 }
@@ -91,7 +124,12 @@ fn g_units_equal_ms2_units() {
         let t = i as f64 / 1000.0;
         ms2.push_str(&format!("{t:.3},{:.7},{:.7},{:.7}\n", x[i], y[i], z[i]));
         let gz = f64::from(z[i]) / G_MS2 + 1.0; // a DC-coupled logger in g
-        g.push_str(&format!("{t:.3},{:.9},{:.9},{:.9}\n", f64::from(x[i]) / G_MS2, f64::from(y[i]) / G_MS2, gz));
+        g.push_str(&format!(
+            "{t:.3},{:.9},{:.9},{:.9}\n",
+            f64::from(x[i]) / G_MS2,
+            f64::from(y[i]) / G_MS2,
+            gz
+        ));
     }
     let opts = IngestOptions::default();
     let a = decode(ms2.as_bytes(), &opts).unwrap();
@@ -99,15 +137,32 @@ fn g_units_equal_ms2_units() {
     let ra = report(a.recording, GravityRemoval::Mean);
     let rb = report(b.recording, GravityRemoval::Mean);
     assert!((rb.input.offsets_removed_ms2.z - ra.input.offsets_removed_ms2.z - G_MS2).abs() < 1e-3);
-    assert!(rel(rb.iso2631_5.as_ref().unwrap().s_ed_mpa, ra.iso2631_5.as_ref().unwrap().s_ed_mpa) < 1e-4);
-    assert!(rel(rb.iso2631_1.as_ref().unwrap().a8_ms2, ra.iso2631_1.as_ref().unwrap().a8_ms2) < 1e-4);
+    assert!(
+        rel(
+            rb.iso2631_5.as_ref().unwrap().s_ed_mpa,
+            ra.iso2631_5.as_ref().unwrap().s_ed_mpa
+        ) < 1e-4
+    );
+    assert!(
+        rel(
+            rb.iso2631_1.as_ref().unwrap().a8_ms2,
+            ra.iso2631_1.as_ref().unwrap().a8_ms2
+        ) < 1e-4
+    );
 }
 
 #[test]
 fn below_160_hz_omits_iso2631_5_with_a_warning_and_keeps_the_rest() {
     let r = report(recording(100.0, 0.0), GravityRemoval::Mean);
     assert!(r.iso2631_5.is_none());
-    assert!(r.input.warnings.iter().any(|w| w.code == "iso2631_5_omitted"), "{:?}", r.input.warnings);
+    assert!(
+        r.input
+            .warnings
+            .iter()
+            .any(|w| w.code == "iso2631_5_omitted"),
+        "{:?}",
+        r.input.warnings
+    );
     assert!(r.iso2631_1.is_some() && r.spine.is_some() && r.irf.is_some());
 }
 
@@ -115,15 +170,27 @@ fn below_160_hz_omits_iso2631_5_with_a_warning_and_keeps_the_rest() {
 fn resampling_to_160_hz_barely_moves_s_ed() {
     // The same signal sampled at 1 kHz and at 800 Hz goes through different resampling ratios to 160 Hz;
     // the reference says good resamplers agree on S_ed within 1 %.
-    let a = report(recording(1000.0, 0.0), GravityRemoval::Mean).iso2631_5.unwrap().s_ed_mpa;
-    let b = report(recording(800.0, 0.0), GravityRemoval::Mean).iso2631_5.unwrap().s_ed_mpa;
+    let a = report(recording(1000.0, 0.0), GravityRemoval::Mean)
+        .iso2631_5
+        .unwrap()
+        .s_ed_mpa;
+    let b = report(recording(800.0, 0.0), GravityRemoval::Mean)
+        .iso2631_5
+        .unwrap()
+        .s_ed_mpa;
     assert!(rel(a, b) < 0.01, "S_ed at 1 kHz {a} vs 800 Hz {b}");
 }
 
 #[test]
 fn progress_reaches_one_and_never_goes_back() {
     let mut seen = Vec::new();
-    assess(recording(1000.0, 0.0), vec![], &options(GravityRemoval::Mean), &mut |p| seen.push(p)).unwrap();
+    assess(
+        recording(1000.0, 0.0),
+        vec![],
+        &options(GravityRemoval::Mean),
+        &mut |p| seen.push(p),
+    )
+    .unwrap();
     assert_eq!(seen.last(), Some(&1.0));
     assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
 }
