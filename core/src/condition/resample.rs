@@ -233,4 +233,116 @@ mod tests {
         assert_eq!(rational(7161.45833 / 160.0), Some((34375, 768)));
         assert_eq!(rational(std::f64::consts::PI * 100.0 / 160.0), None);
     }
+
+    fn sine_recording(fs: f64, f: f64, phase: f64, seconds: f64) -> Recording {
+        let n = (fs * seconds) as usize;
+        let s: Vec<f32> = (0..n)
+            .map(|i| (2.0 * std::f64::consts::PI * f * i as f64 / fs + phase).sin() as f32)
+            .collect();
+        Recording::new(SampleRate::new(fs).unwrap(), s.clone(), s.clone(), s).unwrap()
+    }
+
+    /// Least-squares amplitude and phase of a sine of frequency f in y (at rate fs), skipping `edge` samples
+    /// at each end: y ≈ a sin(ωt) + b cos(ωt) → A = √(a² + b²), φ = atan2(b, a).
+    fn fit(y: &[f32], fs: f64, f: f64, edge: usize) -> (f64, f64) {
+        let (mut ss, mut cc, mut sc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (k, &v) in y.iter().enumerate().take(y.len() - edge).skip(edge) {
+            let w = 2.0 * std::f64::consts::PI * f * k as f64 / fs;
+            let (sn, cs) = w.sin_cos();
+            ss += sn * sn;
+            cc += cs * cs;
+            sc += sn * cs;
+            ys += f64::from(v) * sn;
+            yc += f64::from(v) * cs;
+        }
+        let det = ss * cc - sc * sc;
+        let a = (ys * cc - yc * sc) / det;
+        let b = (yc * ss - ys * sc) / det;
+        ((a * a + b * b).sqrt(), b.atan2(a))
+    }
+
+    fn rms(y: &[f32], edge: usize) -> f64 {
+        let inner = &y[edge..y.len() - edge];
+        (inner.iter().map(|&v| f64::from(v).powi(2)).sum::<f64>() / inner.len() as f64).sqrt()
+    }
+
+    #[test]
+    fn passband_sines_keep_amplitude_and_timing() {
+        // (f_in, f_out, tone): rational down, irrational down, up, irrational up.
+        for (f_in, f_out, f) in [
+            (1000.0, 160.0, 20.0),
+            (1000.0, 160.0, 55.0),
+            (400.0, 160.0, 40.0),
+            (7161.45833, 160.0, 4.0),
+            (1234.5678, 160.0, 30.0),
+            (100.0, 160.0, 20.0),
+            (100.0 * std::f64::consts::PI, 160.0, 25.0),
+        ] {
+            let phase = 0.7;
+            let out = resample(
+                &sine_recording(f_in, f, phase, 4.0),
+                SampleRate::new(f_out).unwrap(),
+            );
+            assert_eq!(out.rate().hz(), f_out);
+            let (amp, ph) = fit(out.axis(crate::Axis::Z), f_out, f, 40);
+            assert!(
+                (amp - 1.0).abs() < 0.005,
+                "{f_in}→{f_out} at {f} Hz: amplitude {amp}"
+            );
+            // Phase error → timing error Δt = Δφ/(2πf); output k must sit at k/f_out.
+            let dt = (ph - phase) / (2.0 * std::f64::consts::PI * f);
+            assert!(
+                dt.abs() < 2e-6,
+                "{f_in}→{f_out} at {f} Hz: output delayed by {dt} s"
+            );
+        }
+    }
+
+    #[test]
+    fn tones_above_the_new_nyquist_are_attenuated_40_db() {
+        for (f_in, f) in [
+            (1000.0, 85.0),
+            (1000.0, 100.0),
+            (1000.0, 310.0),
+            (7161.45833, 90.0),
+            (512.0, 200.0),
+        ] {
+            let input = sine_recording(f_in, f, 0.0, 4.0);
+            let out = resample(&input, SampleRate::new(160.0).unwrap());
+            let ratio = rms(out.axis(crate::Axis::X), 40) / (0.5f64).sqrt();
+            let db = 20.0 * ratio.log10();
+            assert!(db <= -40.0, "{f} Hz from {f_in} Hz: {db:.1} dB");
+        }
+    }
+
+    #[test]
+    fn dc_and_length_and_identity() {
+        let r = Recording::new(
+            SampleRate::new(1000.0).unwrap(),
+            vec![9.80665; 2000],
+            vec![-1.0; 2000],
+            vec![0.0; 2000],
+        )
+        .unwrap();
+        let out = resample(&r, SampleRate::new(160.0).unwrap());
+        // ⌊1999 · 160/1000⌋ + 1 = 320.
+        assert_eq!(out.len(), 320);
+        for &v in out.axis(crate::Axis::X) {
+            assert!(
+                (v - 9.80665).abs() < 1e-5,
+                "{v}: DC, including at the held edges"
+            );
+        }
+        assert_eq!(resample(&r, SampleRate::new(1000.0).unwrap()), r);
+        let one = Recording::new(
+            SampleRate::new(1000.0).unwrap(),
+            vec![1.0],
+            vec![2.0],
+            vec![3.0],
+        )
+        .unwrap();
+        let out = resample(&one, SampleRate::new(160.0).unwrap());
+        assert_eq!(out.len(), 1);
+        assert!((out.axis(crate::Axis::Z)[0] - 3.0).abs() < 1e-6);
+    }
 }

@@ -11,6 +11,7 @@
 use super::columns::{HeaderLayout, layout_from_header};
 use super::error::{IngestError, IngestErrorKind};
 use super::lines::for_each_line;
+use super::number;
 use super::time::{IsoStamp, TimeChecker, TimeKind, decimal_resolution, parse_iso8601};
 use super::units::{Units, hint_from_comment};
 use super::{Columns, IngestOptions, TimeInfo};
@@ -48,6 +49,8 @@ struct Layout {
     accel_columns: [usize; 3],
     scale: f64,
     time: Option<TimeColumn>,
+    /// A time column holding numbers (not ISO 8601 text): the hot path.
+    numeric_time: bool,
 }
 
 struct State<'o> {
@@ -118,14 +121,11 @@ fn parse_cell(cell: &[u8], decimal_comma: bool) -> Option<f64> {
         .strip_prefix(b"\"")
         .and_then(|c| c.strip_suffix(b"\""))
         .unwrap_or(cell);
-    if decimal_comma {
-        let fixed: Vec<u8> = cell
-            .iter()
-            .map(|&b| if b == b',' { b'.' } else { b })
-            .collect();
-        fast_float2::parse::<f64, _>(trim(&fixed)).ok()
-    } else {
-        fast_float2::parse::<f64, _>(trim(cell)).ok()
+    let cell = trim(cell);
+    let decimal = if decimal_comma { b',' } else { b'.' };
+    match number::parse_partial(cell, decimal) {
+        Some((v, used)) if used == cell.len() => Some(v),
+        _ => None,
     }
 }
 
@@ -138,14 +138,14 @@ fn looks_like_data(fields: &[Vec<u8>], sep: u8) -> bool {
 }
 
 impl State<'_> {
-    fn line(&mut self, line_no: u64, line: &[u8]) -> Result<(), IngestError> {
+    fn line(&mut self, line_no: u64, line: &[u8], padded: &[u8]) -> Result<(), IngestError> {
         if let Some(layout) = &mut self.layout {
             // Hot path: data rows.
             if line.first() == Some(&b'#') || is_blank(line) {
                 return Ok(());
             }
             self.rows += 1;
-            return parse_row(layout, &mut self.samples, line, line_no, self.rows);
+            return parse_row(layout, &mut self.samples, line, padded, line_no, self.rows);
         }
         let trimmed = trim(line);
         if trimmed.is_empty() {
@@ -176,7 +176,7 @@ impl State<'_> {
         self.layout = Some(self.decide_layout(line_no, line, sep, &fields)?);
         self.rows += 1;
         match &mut self.layout {
-            Some(layout) => parse_row(layout, &mut self.samples, line, line_no, self.rows),
+            Some(layout) => parse_row(layout, &mut self.samples, line, padded, line_no, self.rows),
             None => Ok(()),
         }
     }
@@ -264,7 +264,9 @@ impl State<'_> {
         // Trailing columns nobody reads need not be split, only counted.
         let last_used = roles.iter().rposition(|r| *r != Role::Skip).unwrap_or(0);
         roles.truncate(last_used + 1);
+        let numeric_time = time.as_ref().is_some_and(|t| t.kind != TimeKind::Iso8601);
         Ok(Layout {
+            numeric_time,
             sep,
             decimal_comma,
             roles,
@@ -339,8 +341,8 @@ pub(super) fn read_csv<R: Read>(
         s.reserve(reserve.min(1 << 20));
     }
     let mut reserved = false;
-    for_each_line(reader, |line_no, line| {
-        state.line(line_no, line)?;
+    for_each_line(reader, |line_no, line, padded| {
+        state.line(line_no, line, padded)?;
         // Once the row length is known, reserve for the whole file from the size hint.
         if !reserved && state.rows == 64 {
             reserved = true;
@@ -388,26 +390,23 @@ fn field_end(line: &[u8], pos: usize, sep: u8) -> usize {
 }
 
 /// Parses the number at `pos`; returns it and the position of the separator (or line end) after it.
+/// `padded` is `line` plus read-ahead bytes starting with a line break (see [`for_each_line`]).
 #[inline]
-fn number_at(line: &[u8], mut pos: usize, sep: u8, decimal_comma: bool) -> Option<(f64, usize)> {
+fn number_at(
+    line: &[u8],
+    padded: &[u8],
+    mut pos: usize,
+    sep: u8,
+    decimal_comma: bool,
+) -> Option<(f64, usize)> {
     while line.get(pos) == Some(&b' ') {
         pos += 1;
     }
-    if decimal_comma {
-        let end = field_end(line, pos, sep);
-        let cell = line.get(pos..end)?;
-        let mut buf = [0u8; 64];
-        let n = cell.len();
-        if n > buf.len() {
-            return None;
-        }
-        for (o, &b) in buf.iter_mut().zip(cell) {
-            *o = if b == b',' { b'.' } else { b };
-        }
-        let v = fast_float2::parse::<f64, _>(trim(buf.get(..n)?)).ok()?;
-        return Some((v, end));
+    let decimal = if decimal_comma { b',' } else { b'.' };
+    let (v, used) = number::parse_partial(padded.get(pos..)?, decimal)?;
+    if pos + used > line.len() {
+        return None;
     }
-    let (v, used) = fast_float2::parse_partial::<f64, _>(line.get(pos..)?).ok()?;
     let mut end = pos + used;
     while line.get(end) == Some(&b' ') {
         end += 1;
@@ -423,12 +422,10 @@ fn parse_row(
     layout: &mut Layout,
     samples: &mut [Vec<f32>; 3],
     line: &[u8],
+    padded: &[u8],
     line_no: u64,
     row: u64,
 ) -> Result<(), IngestError> {
-    if line.contains(&b'"') {
-        return parse_quoted_row(layout, samples, line, line_no, row);
-    }
     let sep = layout.sep;
     let mut pos = 0usize;
     let mut accel = [0f32; 3];
@@ -441,17 +438,49 @@ fn parse_row(
         }
         let role = layout.roles.get(col).copied().unwrap_or(Role::Skip);
         match role {
-            Role::Skip => pos = field_end(line, pos, sep),
+            Role::Skip => {
+                if line.get(pos) == Some(&b'"') {
+                    return parse_quoted_row(layout, samples, line, line_no, row);
+                }
+                pos = field_end(line, pos, sep);
+            }
+            Role::Time if layout.numeric_time => {
+                match number_at(line, padded, pos, sep, layout.decimal_comma) {
+                    Some((v, end)) => {
+                        if row <= 1000
+                            && let Some(t) = &mut layout.time
+                        {
+                            let cell = line.get(pos..end).unwrap_or_default();
+                            t.checker.note_resolution(decimal_resolution(trim(cell)));
+                        }
+                        numeric_time(layout, v, line_no, col)?;
+                        pos = end;
+                    }
+                    None if line.contains(&b'"') => {
+                        return parse_quoted_row(layout, samples, line, line_no, row);
+                    }
+                    None => {
+                        let end = field_end(line, pos, sep);
+                        let cell = line.get(pos..end).unwrap_or_default();
+                        return Err(time_cell(layout, cell, line_no, col, row)
+                            .err()
+                            .unwrap_or_else(|| bad_number(layout, line, pos, end, line_no, col)));
+                    }
+                }
+            }
             Role::Time => {
                 let end = field_end(line, pos, sep);
                 let cell = line.get(pos..end).unwrap_or_default();
                 time_cell(layout, cell, line_no, col, row)?;
                 pos = end;
             }
-            Role::Accel(axis) => match number_at(line, pos, sep, layout.decimal_comma) {
+            Role::Accel(axis) => match number_at(line, padded, pos, sep, layout.decimal_comma) {
                 Some((v, end)) => {
                     accel[axis] = to_sample(layout, v, line_no, col)?;
                     pos = end;
+                }
+                None if line.contains(&b'"') => {
+                    return parse_quoted_row(layout, samples, line, line_no, row);
                 }
                 None => {
                     let end = field_end(line, pos, sep);
@@ -522,6 +551,30 @@ fn to_sample(layout: &Layout, v: f64, line_no: u64, col: usize) -> Result<f32, I
     }
 }
 
+/// The hot path of a numeric time cell already parsed as `v`.
+#[inline]
+fn numeric_time(layout: &mut Layout, v: f64, line_no: u64, col: usize) -> Result<(), IngestError> {
+    let Layout { names, time, .. } = layout;
+    let Some(time) = time else {
+        return Ok(());
+    };
+    if !v.is_finite() {
+        let name = names.get(col).map(String::as_str).unwrap_or("t");
+        return Err(IngestError::new(
+            IngestErrorKind::NonFinite,
+            format!("time is not a finite number: {v}"),
+        )
+        .at_line(line_no)
+        .at_column(col as u64 + 1)
+        .with_field(name));
+    }
+    if time.first_value.is_none() {
+        time.first_value = Some(v);
+    }
+    let name = names.get(col).map(String::as_str).unwrap_or("t");
+    time.checker.push(v, line_no, name, col as u64 + 1)
+}
+
 fn time_cell(
     layout: &mut Layout,
     cell: &[u8],
@@ -562,10 +615,11 @@ fn time_cell(
         (stamp.unix_s - origin.unix_s) as f64
             + (f64::from(stamp.nanos) - f64::from(origin.nanos)) * 1e-9
     } else {
-        let parsed = if decimal_comma {
-            parse_cell(cell, true)
-        } else {
-            fast_float2::parse::<f64, _>(trim(cell)).ok()
+        let cell = trim(cell);
+        let decimal = if decimal_comma { b',' } else { b'.' };
+        let parsed = match number::parse_partial(cell, decimal) {
+            Some((v, used)) if used == cell.len() => Some(v),
+            _ => None,
         };
         match parsed {
             Some(v) if v.is_finite() => {

@@ -7,22 +7,35 @@ const CHUNK: usize = 1 << 20;
 /// Longer lines are refused: no text recording has them, binary data read as text does.
 const MAX_LINE: usize = 16 << 20;
 
-/// Calls `f(line_number, bytes)` for every line (1-based physical numbers; `\n` or `\r\n` stripped, a
-/// UTF-8 byte-order mark stripped from line 1). Stops at the first error `f` returns.
+/// Bytes readable after every line: the number parser loads 8 bytes at a time.
+pub const SLACK: usize = 8;
+
+/// Calls `f(line_number, line, padded)` for every line (1-based physical numbers; `\n` or `\r\n`
+/// stripped, a UTF-8 byte-order mark stripped from line 1). `padded` starts where `line` does and holds at
+/// least [`SLACK`] more bytes, the first of them `\r` or `\n`, so a scanner may read ahead without a bounds
+/// check per byte. Stops at the first error `f` returns.
 pub fn for_each_line<R: Read>(
     mut reader: R,
-    mut f: impl FnMut(u64, &[u8]) -> Result<(), IngestError>,
+    mut f: impl FnMut(u64, &[u8], &[u8]) -> Result<(), IngestError>,
 ) -> Result<(), IngestError> {
-    let mut buf = vec![0u8; CHUNK];
+    let mut buf = vec![0u8; CHUNK + SLACK];
     let mut start = 0usize;
     let mut end = 0usize;
     let mut line_no = 0u64;
-    let mut emit = |line_no: u64, mut bytes: &[u8]| {
-        if line_no == 1 {
-            bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let mut emit = |line_no: u64, padded: &[u8], len: usize| {
+        let (mut padded, mut len) = (padded, len);
+        if line_no == 1
+            && padded
+                .get(..len)
+                .is_some_and(|l| l.starts_with(b"\xEF\xBB\xBF"))
+        {
+            padded = padded.get(3..).unwrap_or_default();
+            len -= 3;
         }
-        let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
-        f(line_no, bytes)
+        if len > 0 && padded.get(len - 1) == Some(&b'\r') {
+            len -= 1;
+        }
+        f(line_no, padded.get(..len).unwrap_or_default(), padded)
     };
     loop {
         if start > 0 {
@@ -30,7 +43,7 @@ pub fn for_each_line<R: Read>(
             end -= start;
             start = 0;
         }
-        if end == buf.len() {
+        if end + SLACK == buf.len() {
             if buf.len() >= MAX_LINE {
                 return Err(IngestError::new(
                     IngestErrorKind::LineTooLong,
@@ -43,8 +56,9 @@ pub fn for_each_line<R: Read>(
             }
             buf.resize(buf.len() * 2, 0);
         }
+        let room = buf.len() - SLACK;
         let n = loop {
-            match reader.read(&mut buf[end..]) {
+            match reader.read(&mut buf[end..room]) {
                 Ok(n) => break n,
                 Err(e) if e.kind() == ErrorKind::Interrupted => continue,
                 Err(e) => return Err(IngestError::io(&e)),
@@ -53,14 +67,15 @@ pub fn for_each_line<R: Read>(
         if n == 0 {
             if start < end {
                 line_no += 1;
-                emit(line_no, &buf[start..end])?;
+                buf[end] = b'\n';
+                emit(line_no, &buf[start..end + SLACK], end - start)?;
             }
             return Ok(());
         }
         end += n;
         while let Some(i) = memchr::memchr(b'\n', &buf[start..end]) {
             line_no += 1;
-            emit(line_no, &buf[start..start + i])?;
+            emit(line_no, &buf[start..start + i + SLACK], i)?;
             start += i + 1;
         }
     }
@@ -89,7 +104,9 @@ mod tests {
     fn splits_crlf_bom_and_a_last_line_without_newline() {
         let text = b"\xEF\xBB\xBFa,b\r\n\r\n1,2\n3,4";
         let mut got = Vec::new();
-        for_each_line(Trickle(text), |n, l| {
+        for_each_line(Trickle(text), |n, l, padded| {
+            assert!(padded.len() >= l.len() + SLACK && padded.starts_with(l));
+            assert!(matches!(padded[l.len()], b'\r' | b'\n'));
             got.push((n, String::from_utf8_lossy(l).into_owned()));
             Ok(())
         })

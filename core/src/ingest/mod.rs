@@ -11,6 +11,7 @@ mod csv;
 mod error;
 mod json;
 mod lines;
+mod number;
 mod raw;
 mod time;
 mod units;

@@ -128,8 +128,8 @@ pub struct TimeChecker {
     first: f64,
     prev: f64,
     n: u64,
-    /// Bin width for the step histogram, fixed from the first step.
-    quantum: f64,
+    /// Reciprocal of the bin width of the step histogram (0.1 % of the first step).
+    inv_quantum: f64,
     bins: Vec<(i64, Bin)>,
     index: HashMap<i64, usize>,
     last_bin: usize,
@@ -159,7 +159,7 @@ impl TimeChecker {
             first: 0.0,
             prev: 0.0,
             n: 0,
-            quantum: 0.0,
+            inv_quantum: 0.0,
             bins: Vec::new(),
             index: HashMap::new(),
             last_bin: 0,
@@ -181,6 +181,35 @@ impl TimeChecker {
     /// Adds the time `t` of the row at physical line `line`; duplicates and backward steps fail at once.
     #[inline]
     pub fn push(&mut self, t: f64, line: u64, field: &str, column: u64) -> Result<(), IngestError> {
+        // Hot path: a step in the same histogram bin as the previous one.
+        if self.kept.is_none() && self.n >= 2 {
+            let d = t - self.prev;
+            if d > 0.0 {
+                let key = (d * self.inv_quantum + 0.5) as i64;
+                if let Some((k, bin)) = self.bins.get_mut(self.last_bin)
+                    && *k == key
+                {
+                    bin.count += 1;
+                    bin.sum += d;
+                    bin.min = bin.min.min(d);
+                    bin.max = bin.max.max(d);
+                    self.prev = t;
+                    self.n += 1;
+                    return Ok(());
+                }
+            }
+        }
+        self.push_general(t, line, field, column)
+    }
+
+    #[inline(never)]
+    fn push_general(
+        &mut self,
+        t: f64,
+        line: u64,
+        field: &str,
+        column: u64,
+    ) -> Result<(), IngestError> {
         if let Some(kept) = &mut self.kept {
             kept.push(t);
         }
@@ -206,11 +235,12 @@ impl TimeChecker {
             .with_field(field));
         }
         if self.n == 1 {
-            self.quantum = d * 1e-3;
+            self.inv_quantum = 1e3 / d;
         }
         self.prev = t;
         self.n += 1;
-        let key = (d / self.quantum).round() as i64;
+        // d > 0 here, so adding ½ and truncating rounds (a cast, not a libm call).
+        let key = (d * self.inv_quantum + 0.5) as i64;
         let slot = match self.bins.get(self.last_bin) {
             Some((k, _)) if *k == key => self.last_bin,
             _ => match self.index.get(&key) {
