@@ -20,7 +20,7 @@ pub use risk::{RFactor, Risk, YearR, r_factor};
 pub use rnn::{LumbarRnn, lumbar_response_z};
 pub use sdof::{LumbarSdof, SdofCoefficients, lumbar_response_xy};
 
-use crate::axes::{Axis, Xyz};
+use crate::axes::Xyz;
 use crate::exposure::Exposure;
 use crate::recording::Recording;
 use serde::{Deserialize, Serialize};
@@ -153,30 +153,38 @@ pub struct Iso2631_5Report {
     pub conventions: Conventions,
 }
 
-/// Streams one axis through its lumbar model and the peak rule into D_k.
-fn axis_dose(
-    seat_ms2: &[f32],
-    mut model: impl FnMut(f64) -> f64,
-    polarity: Polarity,
-    t_d_s: f64,
-    t_m_s: f64,
-) -> AxisDose {
-    let mut detector = PeakDetector::new(polarity);
-    let mut dose = SixthPowerNorm::new();
-    for &u in seat_ms2 {
-        if let Some(peak) = detector.push(model(f64::from(u))) {
-            dose.push(peak);
+/// One axis' peak rule feeding D_k as the response streams past.
+struct AxisAccumulator {
+    detector: PeakDetector,
+    dose: SixthPowerNorm,
+}
+
+impl AxisAccumulator {
+    fn new(polarity: Polarity) -> Self {
+        Self {
+            detector: PeakDetector::new(polarity),
+            dose: SixthPowerNorm::new(),
         }
     }
-    if let Some(peak) = detector.finish() {
-        dose.push(peak);
+
+    #[inline]
+    fn push(&mut self, response_ms2: f64) {
+        if let Some(peak) = self.detector.push(response_ms2) {
+            self.dose.push(peak);
+        }
     }
-    let dose_ms2 = dose.value();
-    AxisDose {
-        peaks: dose.count(),
-        dose_ms2,
-        daily_dose_ms2: daily_dose_ms2(dose_ms2, t_d_s, t_m_s),
-        max_peak_ms2: dose.max(),
+
+    fn finish(mut self, t_d_s: f64, t_m_s: f64) -> AxisDose {
+        if let Some(peak) = self.detector.finish() {
+            self.dose.push(peak);
+        }
+        let dose_ms2 = self.dose.value();
+        AxisDose {
+            peaks: self.dose.count(),
+            dose_ms2,
+            daily_dose_ms2: daily_dose_ms2(dose_ms2, t_d_s, t_m_s),
+            max_peak_ms2: self.dose.max(),
+        }
     }
 }
 
@@ -195,19 +203,22 @@ pub fn evaluate(
     }
     let t_m_s = recording_160hz.duration_s();
     let t_d_s = exposure.daily_exposure_s();
-    let axes = Xyz::from_fn(|axis| {
-        let seat = recording_160hz.axis(axis);
-        match axis {
-            Axis::X | Axis::Y => {
-                let mut sdof = LumbarSdof::new();
-                axis_dose(seat, |u| sdof.step(u), Polarity::BothSigns, t_d_s, t_m_s)
-            }
-            Axis::Z => {
-                let mut rnn = LumbarRnn::new();
-                axis_dose(seat, |u| rnn.step(u), Polarity::PositiveOnly, t_d_s, t_m_s)
-            }
-        }
-    });
+    // One pass over the three axes: the z network is latency-bound (each step waits for the previous
+    // output), and the independent x/y filters fill its pipeline bubbles.
+    let (mut sdof_x, mut sdof_y, mut rnn_z) =
+        (LumbarSdof::new(), LumbarSdof::new(), LumbarRnn::new());
+    let mut acc = Xyz::new(
+        AxisAccumulator::new(Polarity::BothSigns),
+        AxisAccumulator::new(Polarity::BothSigns),
+        AxisAccumulator::new(Polarity::PositiveOnly),
+    );
+    let seat = recording_160hz.axes();
+    for ((&x, &y), &z) in seat.x.iter().zip(&seat.y).zip(&seat.z) {
+        acc.x.push(sdof_x.step(f64::from(x)));
+        acc.y.push(sdof_y.step(f64::from(y)));
+        acc.z.push(rnn_z.step(f64::from(z)));
+    }
+    let axes = acc.map(|_, a| a.finish(t_d_s, t_m_s));
     let s_ed = s_ed_mpa(Xyz::new(
         axes.x.daily_dose_ms2,
         axes.y.daily_dose_ms2,

@@ -98,7 +98,7 @@ pub(crate) fn r_factor_years(
         let age = age_start_years + f64::from(year);
         let s_u_mpa = S_U_INTERCEPT_MPA - S_U_SLOPE_MPA_PER_YEAR * age;
         let margin_mpa = s_u_mpa - STATIC_STRESS_MPA;
-        if !(margin_mpa > 0.0) {
+        if margin_mpa.is_nan() || margin_mpa <= 0.0 {
             return Err(Iso2631_5Error::StrengthExhausted {
                 year,
                 age_years: age,

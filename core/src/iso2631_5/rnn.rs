@@ -94,17 +94,22 @@ impl LumbarRnn {
     /// The same step with `tanh` as the activation over the (padded) hidden layer.
     #[inline(always)]
     fn step_with(&mut self, a_sz: f64, tanh: impl Fn([f64; LANES]) -> [f64; LANES]) -> f64 {
+        // Oldest history first, A_lz(t−1) last: only the final multiply-add waits for the previous output.
         let mut pre = W_BIAS_LANES;
-        for (h, row) in self.history.iter().zip(W_HISTORY.iter()) {
+        for (h, row) in self.history.iter().zip(W_HISTORY.iter()).rev() {
             for (p, w) in pre.iter_mut().zip(row) {
                 *p += w * h;
             }
         }
         let u = tanh(pre);
-        let a_lz = u
-            .iter()
-            .zip(W_OUT.iter())
-            .fold(W_OUT_BIAS, |acc, (u, w)| acc + w * u);
+        let mut terms = [0.0; LANES];
+        for ((t, w), u) in terms.iter_mut().zip(W_OUT).zip(u) {
+            *t = w * u;
+        }
+        // Pairwise sum: a shorter dependency chain than a left fold, and the recurrence is latency-bound.
+        let a_lz = W_OUT_BIAS
+            + (((terms[0] + terms[1]) + (terms[2] + terms[3]))
+                + ((terms[4] + terms[5]) + (terms[6] + terms[7])));
         // Shift both delay lines by one sample; A_sz(t) becomes A_sz(t−1) for the next step.
         self.history.copy_within(0..PAST_OUTPUTS - 1, 1);
         self.history[0] = a_lz;
@@ -134,29 +139,29 @@ fn tanh_lanes(x: [f64; LANES]) -> [f64; LANES] {
 #[inline(always)]
 fn exp_reduced(y: f64) -> f64 {
     const LOG2_E: f64 = std::f64::consts::LOG2_E;
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     // Adding 1.5·2⁵² rounds to an integer held in the low mantissa bits.
     const SHIFTER: f64 = 6_755_399_441_055_744.0;
-    // 1/n! for n = 12 down to 2.
-    const INV_FACT: [f64; 11] = [
-        1.0 / 479_001_600.0,
-        1.0 / 39_916_800.0,
-        1.0 / 3_628_800.0,
-        1.0 / 362_880.0,
-        1.0 / 40_320.0,
-        1.0 / 5_040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        1.0 / 2.0,
-    ];
     let shifted = y * LOG2_E + SHIFTER;
     let k = shifted - SHIFTER;
     let r = (y - k * LN2_HI) - k * LN2_LO;
-    let p = INV_FACT.iter().fold(0.0, |p, c| p * r + c);
-    let e_r = (p * r + 1.0) * r + 1.0;
+    // Σ_{n=0..12} rⁿ/n! by Estrin's scheme (depth ~4 multiplies instead of Horner's 12).
+    const C: [f64; 13] = {
+        let mut c = [1.0; 13];
+        let mut n = 1;
+        while n < 13 {
+            c[n] = c[n - 1] / n as f64;
+            n += 1;
+        }
+        c
+    };
+    let (r2, r4) = (r * r, r * r * (r * r));
+    let r8 = r4 * r4;
+    let q0 = (1.0 + r) + (C[2] + C[3] * r) * r2;
+    let q1 = (C[4] + C[5] * r) + (C[6] + C[7] * r) * r2;
+    let q2 = (C[8] + C[9] * r) + (C[10] + C[11] * r) * r2;
+    let e_r = (q0 + q1 * r4) + (q2 + C[12] * r4) * r8;
     let k_int = (shifted.to_bits() as i64).wrapping_sub(SHIFTER.to_bits() as i64);
     let two_k = f64::from_bits((k_int.wrapping_add(1023) as u64) << 52);
     e_r * two_k
