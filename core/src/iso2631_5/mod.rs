@@ -119,7 +119,8 @@ impl Default for Conventions {
             coefficients: "x, y: SDOF f_n = 2.125 Hz, ζ = 0.22, first-order-hold discretisation at 160 Hz \
                            (b0 0.0192752, b1 0.00433451, b2 −0.0167763, a1 −1.957115, a2 0.963949); z: \
                            ISO 2631-5:2004 recurrent network, 7 tanh units, weights as published in Project \
-                           Chrono ChISO2631_5_Wz; f64"
+                           Chrono ChISO2631_5_Wz; f64 throughout, tanh evaluated branch-free within 4e-16 of \
+                           libm"
                 .to_owned(),
             initial_state: "zero: the SDOF filters start at rest and the z network with zero past inputs and \
                             outputs"
@@ -203,8 +204,8 @@ pub fn evaluate(
     }
     let t_m_s = recording_160hz.duration_s();
     let t_d_s = exposure.daily_exposure_s();
-    // One pass over the three axes: the z network is latency-bound (each step waits for the previous
-    // output), and the independent x/y filters fill its pipeline bubbles.
+    // One pass over the three axes: the x/y filters' work overlaps the z network's sample-to-sample
+    // dependency chain, and each seat sample is read once.
     let (mut sdof_x, mut sdof_y, mut rnn_z) =
         (LumbarSdof::new(), LumbarSdof::new(), LumbarRnn::new());
     let mut acc = Xyz::new(
