@@ -413,3 +413,37 @@ fn report_serialises_with_the_contract_names() {
     let back: iso2631_5::Iso2631_5Report = serde_json::from_value(json).unwrap();
     assert_eq!(back, report);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Second method for the peak rule: split into runs of equal sign with `chunk_by`, drop the zero runs
+    /// (and, for z, the negative ones), take each run's largest magnitude.
+    fn peaks_by_chunks(v: &[f64], positive_only: bool) -> Vec<f64> {
+        v.chunk_by(|a, b| a.signum() == b.signum() && *a != 0.0 && *b != 0.0)
+            .filter(|run| run[0] != 0.0 && (!positive_only || run[0] > 0.0))
+            .map(|run| run.iter().fold(0.0, |m: f64, a| m.max(a.abs())))
+            .collect()
+    }
+
+    fn samples() -> impl Strategy<Value = Vec<f64>> {
+        // Small integers make exact zeros and repeated values common.
+        prop::collection::vec((-3i8..=3).prop_map(|i| f64::from(i) * 0.5), 0..200)
+    }
+
+    proptest! {
+        #[test]
+        fn peak_rule_equals_run_splitting(v in samples()) {
+            prop_assert_eq!(peaks_xy(&v), peaks_by_chunks(&v, false));
+            prop_assert_eq!(peaks_z(&v), peaks_by_chunks(&v, true));
+        }
+
+        #[test]
+        fn scaled_dose_equals_the_plain_sum(v in prop::collection::vec(0.0f64..50.0, 0..100)) {
+            let plain = v.iter().map(|a| a.powi(6)).sum::<f64>().powf(1.0 / 6.0);
+            let d = dose_ms2(&v);
+            prop_assert!((d - plain).abs() <= 1e-12 * plain.max(1e-300), "{} vs {}", d, plain);
+        }
+    }
+}
