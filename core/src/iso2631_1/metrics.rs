@@ -65,6 +65,7 @@ pub struct MetricsAccumulator {
     window_full: bool,
     max_window_sum: f64,
     alpha: f64,
+    one_minus_alpha: f64,
     exp_ms: f64,
     max_exp_ms: f64,
 }
@@ -84,36 +85,95 @@ impl MetricsAccumulator {
             window_sum: 0.0,
             window_full: false,
             max_window_sum: 0.0,
-            alpha: 1.0 - (-1.0 / (RUNNING_RMS_TAU_S * fs_hz)).exp(),
+            alpha: -(-1.0 / (RUNNING_RMS_TAU_S * fs_hz)).exp_m1(),
+            one_minus_alpha: (-1.0 / (RUNNING_RMS_TAU_S * fs_hz)).exp(),
             exp_ms: 0.0,
             max_exp_ms: 0.0,
         }
     }
 
-    #[inline(always)]
+    /// Adds one weighted sample.
     pub fn push(&mut self, a: f64) {
-        let a2 = a * a;
-        self.n += 1;
-        self.sum_sq += a2;
-        self.sum_4 += a2 * a2;
-        self.peak = self.peak.max(a.abs());
-        self.exp_ms += self.alpha * (a2 - self.exp_ms);
-        self.max_exp_ms = self.max_exp_ms.max(self.exp_ms);
-        if let Some(slot) = self.window.get_mut(self.pos) {
-            self.window_sum += a2 - *slot;
-            *slot = a2;
+        self.push_block(&[a]);
+    }
+
+    /// Adds consecutive weighted samples. The running values live in locals for the whole block (stores
+    /// into the ring buffer would otherwise force them through memory on every sample), and the block is cut
+    /// where the ring wraps so the inner loop has no index arithmetic or bounds checks.
+    pub fn push_block(&mut self, block: &[f64]) {
+        let (alpha, one_minus_alpha) = (self.alpha, self.one_minus_alpha);
+        let (mut sum_sq, mut sum_4, mut peak) = (self.sum_sq, self.sum_4, self.peak);
+        let (mut exp_ms, mut max_exp_ms) = (self.exp_ms, self.max_exp_ms);
+        let (mut window_sum, mut max_window_sum) = (self.window_sum, self.max_window_sum);
+        let mut rest = block;
+        while !rest.is_empty() {
+            let len = rest.len().min(self.window.len() - self.pos);
+            let (segment, tail) = rest.split_at(len);
+            let Some(slots) = self.window.get_mut(self.pos..self.pos + len) else {
+                break;
+            };
+            let full = self.window_full;
+            let mut sample =
+                |a: f64, slot: &mut f64, window_sum: &mut f64, max_window_sum: &mut f64| {
+                    let a2 = a * a;
+                    sum_sq += a2;
+                    sum_4 += a2 * a2;
+                    // Plain comparisons rather than f64::max: the values are finite, NaN handling costs here.
+                    let abs = a.abs();
+                    if abs > peak {
+                        peak = abs;
+                    }
+                    *window_sum += a2 - *slot;
+                    *slot = a2;
+                    if full && *window_sum > *max_window_sum {
+                        *max_window_sum = *window_sum;
+                    }
+                    a2
+                };
+            // The exponential average r ← (1 − α) r + α a² is a serial chain; two samples per step
+            // (r₂ = c² r₀ + (c α a₁² + α a₂²), c = 1 − α) halve its latency. r₁ is still formed for the max.
+            let c2 = one_minus_alpha * one_minus_alpha;
+            let mut pairs = segment.chunks_exact(2).zip(slots.chunks_exact_mut(2));
+            for (a, s) in pairs.by_ref() {
+                if let ([a1, a2], [s1, s2]) = (a, s) {
+                    let e1 = alpha * sample(*a1, s1, &mut window_sum, &mut max_window_sum);
+                    let e2 = alpha * sample(*a2, s2, &mut window_sum, &mut max_window_sum);
+                    let r1 = exp_ms * one_minus_alpha + e1;
+                    exp_ms = exp_ms * c2 + (e1 * one_minus_alpha + e2);
+                    let m = if r1 > exp_ms { r1 } else { exp_ms };
+                    if m > max_exp_ms {
+                        max_exp_ms = m;
+                    }
+                }
+            }
+            let odd = segment.len() % 2 == 1;
+            if let (true, Some(a), Some(s)) = (odd, segment.last(), slots.last_mut()) {
+                let e = alpha * sample(*a, s, &mut window_sum, &mut max_window_sum);
+                exp_ms = exp_ms * one_minus_alpha + e;
+                if exp_ms > max_exp_ms {
+                    max_exp_ms = exp_ms;
+                }
+            }
+            self.pos += len;
+            if self.pos == self.window.len() {
+                self.pos = 0;
+                // Re-sum once per window so the running sum never drifts (a shock followed by quiet would
+                // otherwise leave a rounding residue of order ε·shock² in it).
+                window_sum = self.window.iter().sum();
+                if !self.window_full {
+                    // The first full window ends here.
+                    self.window_full = true;
+                    max_window_sum = window_sum;
+                } else if window_sum > max_window_sum {
+                    max_window_sum = window_sum;
+                }
+            }
+            rest = tail;
         }
-        self.pos += 1;
-        if self.pos == self.window.len() {
-            self.pos = 0;
-            self.window_full = true;
-            // Re-sum once per window so the running sum never drifts (a shock followed by quiet would
-            // otherwise leave a rounding residue of order ε·shock² in it).
-            self.window_sum = self.window.iter().sum();
-        }
-        if self.window_full {
-            self.max_window_sum = self.max_window_sum.max(self.window_sum);
-        }
+        self.n += block.len() as u64;
+        (self.sum_sq, self.sum_4, self.peak) = (sum_sq, sum_4, peak);
+        (self.exp_ms, self.max_exp_ms) = (exp_ms, max_exp_ms);
+        (self.window_sum, self.max_window_sum) = (window_sum, max_window_sum);
     }
 
     pub fn finish(&self) -> WeightedMetrics {
@@ -135,9 +195,7 @@ impl MetricsAccumulator {
 /// The metrics of a whole (already weighted) signal.
 pub fn weighted_metrics(a_w: &[f64], fs_hz: f64) -> WeightedMetrics {
     let mut acc = MetricsAccumulator::new(fs_hz);
-    for &a in a_w {
-        acc.push(a);
-    }
+    acc.push_block(a_w);
     acc.finish()
 }
 
@@ -209,6 +267,37 @@ mod tests {
         assert!((m.mtvv_exp_ms2.unwrap() - (1.0 - (-0.01f64).exp()).sqrt()).abs() < 1e-12);
         assert!(m.additional_methods());
         assert!(m.crest_factor.unwrap() > CREST_FACTOR_LIMIT);
+    }
+
+    #[test]
+    fn blocks_of_any_size_give_the_per_sample_result() {
+        let s: Vec<f64> = (0..2345)
+            .map(|i| ((i * 7919 % 101) as f64 - 50.0) / 10.0)
+            .collect();
+        let mut one = MetricsAccumulator::new(100.0);
+        for &a in &s {
+            one.push(a);
+        }
+        for block in [1, 7, 100, 333, 2345] {
+            let mut acc = MetricsAccumulator::new(100.0);
+            for chunk in s.chunks(block) {
+                acc.push_block(chunk);
+            }
+            let (got, want) = (acc.finish(), one.finish());
+            // The exponential average pairs samples within a block: equal up to rounding.
+            let (ge, we) = (got.mtvv_exp_ms2.unwrap(), want.mtvv_exp_ms2.unwrap());
+            assert!((ge / we - 1.0).abs() < 1e-12, "block {block}: {ge} vs {we}");
+            assert_eq!(
+                WeightedMetrics {
+                    mtvv_exp_ms2: None,
+                    ..got
+                },
+                WeightedMetrics {
+                    mtvv_exp_ms2: None,
+                    ..want
+                }
+            );
+        }
     }
 
     #[test]

@@ -12,7 +12,7 @@ pub mod limits;
 pub mod metrics;
 pub mod weighting;
 
-pub use biquad::{Biquad, Sos, SosFilter};
+pub use biquad::{Biquad, Filter, FixedSosFilter, PairFilter, PairedSosFilter, Sos, SosFilter};
 pub use daily::{Activity, DailyExposure, SEATED_HEALTH_K, combine_activities};
 pub use limits::{Class, HealthGuidanceZone, LimitProfile, UnknownProfile, ZonePosition};
 pub use metrics::{MetricsAccumulator, WeightedMetrics, weighted_metrics};
@@ -295,23 +295,58 @@ pub fn evaluate(
 
 /// Weighs the three axes in one pass and returns their clause 6 metrics and the input means.
 fn weigh(recording: &Recording) -> (Xyz<WeightedMetrics>, Xyz<f64>) {
-    let fs = recording.rate();
-    let mut filters = SEATED_HEALTH_WEIGHTING.map(|_, w| design(w, fs).filter());
-    let mut acc = Xyz::from_fn(|_| MetricsAccumulator::new(fs.hz()));
+    let rate = recording.rate();
+    let (wd, wk) = (design(Weighting::Wd, rate), design(Weighting::Wk, rate));
+    // x and y share Wd (3 sections): one packed two-lane cascade; z Wk (4 sections) unrolled. The dynamic
+    // filters only if the designs ever change length.
+    match (wd.paired_filter::<3>(), wk.fixed_filter::<4>()) {
+        (Some(xy), Some(z)) => weigh_with(recording, xy, z),
+        _ => weigh_with(recording, [wd.filter(), wd.filter()], wk.filter()),
+    }
+}
+
+/// Samples per block of the weighting loop (3 × 512 f64 = 12 KiB, in L1).
+const BLOCK: usize = 512;
+
+fn weigh_with(
+    recording: &Recording,
+    mut fxy: impl PairFilter,
+    mut fz: impl Filter,
+) -> (Xyz<WeightedMetrics>, Xyz<f64>) {
+    let fs_hz = recording.rate().hz();
+    let (mut ax, mut ay, mut az) = (
+        MetricsAccumulator::new(fs_hz),
+        MetricsAccumulator::new(fs_hz),
+        MetricsAccumulator::new(fs_hz),
+    );
     let mut sums = [0.0f64; 3];
     let axes = recording.axes();
-    for ((&x, &y), &z) in axes.x.iter().zip(&axes.y).zip(&axes.z) {
-        let (x, y, z) = (f64::from(x), f64::from(y), f64::from(z));
-        sums[0] += x;
-        sums[1] += y;
-        sums[2] += z;
-        acc.x.push(filters.x.step(x));
-        acc.y.push(filters.y.step(y));
-        acc.z.push(filters.z.step(z));
+    // Two short loops per block instead of one long one: each body fits the CPU's reorder window, so
+    // consecutive samples' independent filter sections and metric sums overlap.
+    let (mut bx, mut by, mut bz) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
+    for ((cx, cy), cz) in axes
+        .x
+        .chunks(BLOCK)
+        .zip(axes.y.chunks(BLOCK))
+        .zip(axes.z.chunks(BLOCK))
+    {
+        let outputs = bx.iter_mut().zip(by.iter_mut()).zip(bz.iter_mut());
+        for (((ox, oy), oz), ((&x, &y), &z)) in outputs.zip(cx.iter().zip(cy).zip(cz)) {
+            let (x, y, z) = (f64::from(x), f64::from(y), f64::from(z));
+            sums[0] += x;
+            sums[1] += y;
+            sums[2] += z;
+            [*ox, *oy] = fxy.step2([x, y]);
+            *oz = fz.step(z);
+        }
+        let len = cx.len();
+        ax.push_block(bx.get(..len).unwrap_or_default());
+        ay.push_block(by.get(..len).unwrap_or_default());
+        az.push_block(bz.get(..len).unwrap_or_default());
     }
     let n = recording.len() as f64;
     (
-        acc.map(|_, a| a.finish()),
+        Xyz::new(ax.finish(), ay.finish(), az.finish()),
         Xyz::new(sums[0] / n, sums[1] / n, sums[2] / n),
     )
 }
