@@ -31,9 +31,10 @@ fn rate(hz: f64) -> SampleRate {
 
 const ALL: [Weighting; 3] = [Weighting::Wk, Weighting::Wd, Weighting::Wc];
 
-/// Amplitude ratio of a steady-state sine through the digital filter: run from rest for 12 s (the slowest
-/// pole, 0.4 Hz with ζ = 0.71, decays to e⁻²¹), then least-squares fit y = a sin + b cos over ≥ 2 periods.
-fn measured_gain(weighting: Weighting, f_hz: f64, fs_hz: f64) -> f64 {
+/// Amplitude ratio and phase (degrees) of a steady-state sine through the digital filter: run from rest for
+/// 12 s (the slowest pole, 0.4 Hz with ζ = 0.71, decays to e⁻²¹), then least-squares fit y = a sin + b cos
+/// over ≥ 2 periods: y = R sin(ωt + φ) with R = √(a² + b²), φ = atan2(b, a).
+fn measured_response(weighting: Weighting, f_hz: f64, fs_hz: f64) -> (f64, f64) {
     let mut filter = design(weighting, rate(fs_hz)).filter();
     let settle = (12.0 * fs_hz) as usize;
     let measure = ((2.0 / f_hz).max(2.0) * fs_hz) as usize;
@@ -53,7 +54,49 @@ fn measured_gain(weighting: Weighting, f_hz: f64, fs_hz: f64) -> f64 {
     let det = ss * cc - sc * sc;
     let a = (ys * cc - yc * sc) / det;
     let b = (yc * ss - ys * sc) / det;
-    a.hypot(b)
+    (a.hypot(b), b.atan2(a).to_degrees())
+}
+
+fn measured_gain(weighting: Weighting, f_hz: f64, fs_hz: f64) -> f64 {
+    measured_response(weighting, f_hz, fs_hz).0
+}
+
+/// Annex B phase (degrees) tables, same f = 10^(n/10) Hz grid.
+fn annex_b_phase(name: &str) -> Vec<(f64, f64)> {
+    fixture()["annex_b_phase_deg"][name]
+        .as_array()
+        .expect("table")
+        .iter()
+        .map(|row| {
+            (
+                10f64.powf(row[0].as_f64().unwrap() / 10.0),
+                row[1].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn digital_phase_is_causal_and_matches_annex_b() {
+    // A zero-phase (filtfilt) or sign-flipped realisation would miss these by tens of degrees. The bilinear
+    // map's frequency compression shifts phase slightly near 80 Hz: 3° covers it at 1 kHz.
+    for w in ALL {
+        let mut worst = 0.0f64;
+        for (f_hz, phase) in annex_b_phase(w.name())
+            .into_iter()
+            .filter(|&(f, _)| f <= 80.0)
+        {
+            let (_, got) = measured_response(w, f_hz, 1000.0);
+            let diff = (got - phase).rem_euclid(360.0);
+            let diff = diff.min(360.0 - diff);
+            assert!(
+                diff < 3.0,
+                "{w} at {f_hz:.3} Hz: phase {got:.2}° vs Annex B {phase}° (mod 360)"
+            );
+            worst = worst.max(diff);
+        }
+        eprintln!("{w} fs 1000 Hz: worst phase deviation from Annex B {worst:.2}°");
+    }
 }
 
 #[test]

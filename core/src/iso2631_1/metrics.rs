@@ -1,5 +1,6 @@
 //! ISO 2631-1:1997 clause 6 metrics on a weighted signal a_w(t), accumulated in one streaming pass.
 
+use crate::recording::SampleRate;
 use serde::{Deserialize, Serialize};
 
 /// ISO 2631-1 6.3.1: integration time τ of the running r.m.s., 1 s.
@@ -71,8 +72,8 @@ pub struct MetricsAccumulator {
 }
 
 impl MetricsAccumulator {
-    /// `fs_hz` must be finite and positive (a [`crate::SampleRate`] value).
-    pub fn new(fs_hz: f64) -> Self {
+    pub fn new(fs: SampleRate) -> Self {
+        let fs_hz = fs.hz();
         let len = ((RUNNING_RMS_TAU_S * fs_hz).round() as usize).max(1);
         Self {
             fs_hz,
@@ -193,8 +194,8 @@ impl MetricsAccumulator {
 }
 
 /// The metrics of a whole (already weighted) signal.
-pub fn weighted_metrics(a_w: &[f64], fs_hz: f64) -> WeightedMetrics {
-    let mut acc = MetricsAccumulator::new(fs_hz);
+pub fn weighted_metrics(a_w: &[f64], fs: SampleRate) -> WeightedMetrics {
+    let mut acc = MetricsAccumulator::new(fs);
     acc.push_block(a_w);
     acc.finish()
 }
@@ -203,6 +204,10 @@ pub fn weighted_metrics(a_w: &[f64], fs_hz: f64) -> WeightedMetrics {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    fn rate(hz: f64) -> SampleRate {
+        SampleRate::new(hz).unwrap()
+    }
 
     fn sine(amplitude: f64, f_hz: f64, fs_hz: f64, duration_s: f64) -> Vec<f64> {
         let n = (duration_s * fs_hz).round() as usize;
@@ -214,7 +219,7 @@ mod tests {
     #[test]
     fn sine_rms_crest_and_mtvv_match_closed_forms() {
         // A sin: r.m.s. A/√2, crest √2; a 1 s window over whole periods of 4 Hz holds the same r.m.s.
-        let m = weighted_metrics(&sine(2.0, 4.0, 1000.0, 30.0), 1000.0);
+        let m = weighted_metrics(&sine(2.0, 4.0, 1000.0, 30.0), rate(1000.0));
         let rms = 2.0 / 2f64.sqrt();
         assert!((m.a_w_ms2 / rms - 1.0).abs() < 1e-9, "{m:?}");
         assert!((m.crest_factor.unwrap() / 2f64.sqrt() - 1.0).abs() < 1e-4);
@@ -229,7 +234,7 @@ mod tests {
         // Mean of sin²(ωt) over [t − τ, t] = ½ − cos(2ωt − ωτ) sin(ωτ)/(2ωτ): with 3.3 periods in the window
         // MTVV = A √(½ + |sin ωτ|/(2ωτ)), 2.3 % above the r.m.s.
         let (a, f_hz) = (1.0, 3.3);
-        let m = weighted_metrics(&sine(a, f_hz, 800.0, 20.0), 800.0);
+        let m = weighted_metrics(&sine(a, f_hz, 800.0, 20.0), rate(800.0));
         let wt = 2.0 * PI * f_hz * RUNNING_RMS_TAU_S;
         let expected = a * (0.5 + wt.sin().abs() / (2.0 * wt)).sqrt();
         assert!(
@@ -242,7 +247,7 @@ mod tests {
     fn vdv_of_a_sine_is_the_closed_form() {
         // ∫ A⁴ sin⁴ = A⁴ T · 3/8 over whole periods: VDV = (3/8)^¼ A T^¼.
         let (a, t) = (1.5, 40.0);
-        let m = weighted_metrics(&sine(a, 5.0, 1000.0, t), 1000.0);
+        let m = weighted_metrics(&sine(a, 5.0, 1000.0, t), rate(1000.0));
         let expected = (3.0f64 / 8.0).powf(0.25) * a * t.powf(0.25);
         assert!(
             (m.vdv_ms175 / expected - 1.0).abs() < 1e-6,
@@ -260,7 +265,7 @@ mod tests {
         let fs = 100.0;
         let mut s = vec![0.0; 6000];
         s[3000] = 1.0;
-        let m = weighted_metrics(&s, fs);
+        let m = weighted_metrics(&s, rate(fs));
         assert!((m.a_w_ms2 - (1.0f64 / 6000.0).sqrt()).abs() < 1e-12);
         assert!((m.mtvv_ms2.unwrap() - 0.1).abs() < 1e-12);
         assert!((m.vdv_ms175 - 0.01f64.powf(0.25)).abs() < 1e-12);
@@ -274,12 +279,12 @@ mod tests {
         let s: Vec<f64> = (0..2345)
             .map(|i| ((i * 7919 % 101) as f64 - 50.0) / 10.0)
             .collect();
-        let mut one = MetricsAccumulator::new(100.0);
+        let mut one = MetricsAccumulator::new(rate(100.0));
         for &a in &s {
             one.push(a);
         }
         for block in [1, 7, 100, 333, 2345] {
-            let mut acc = MetricsAccumulator::new(100.0);
+            let mut acc = MetricsAccumulator::new(rate(100.0));
             for chunk in s.chunks(block) {
                 acc.push_block(chunk);
             }
@@ -302,7 +307,7 @@ mod tests {
 
     #[test]
     fn shorter_than_tau_has_no_mtvv_and_zero_has_no_crest_factor() {
-        let m = weighted_metrics(&[0.0; 50], 100.0);
+        let m = weighted_metrics(&[0.0; 50], rate(100.0));
         assert_eq!(
             (m.mtvv_ms2, m.mtvv_exp_ms2, m.crest_factor),
             (None, None, None)

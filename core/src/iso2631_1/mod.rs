@@ -313,11 +313,11 @@ fn weigh_with(
     mut fxy: impl PairFilter,
     mut fz: impl Filter,
 ) -> (Xyz<WeightedMetrics>, Xyz<f64>) {
-    let fs_hz = recording.rate().hz();
+    let fs = recording.rate();
     let (mut ax, mut ay, mut az) = (
-        MetricsAccumulator::new(fs_hz),
-        MetricsAccumulator::new(fs_hz),
-        MetricsAccumulator::new(fs_hz),
+        MetricsAccumulator::new(fs),
+        MetricsAccumulator::new(fs),
+        MetricsAccumulator::new(fs),
     );
     let mut sums = [0.0f64; 3];
     let axes = recording.axes();
