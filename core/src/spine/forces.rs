@@ -3,7 +3,7 @@
 //! Forces are compression-positive totals, static + dynamic: F_0 = g·Σm + k0(−y0) + c0(−y0') on the seat,
 //! F_1 = g·Σ_{i≥1} m_i + k1(y0 − y1) + c1(y0' − y1') at L5/S1.
 
-use super::model::{OUT_L5S1_FORCE, OUT_SEAT_FORCE, State, StateSpace};
+use super::model::{State, StateSpace};
 use serde::{Deserialize, Serialize};
 
 /// Extremes of a total force over the record.
@@ -48,22 +48,25 @@ pub struct Sample {
     pub contact_lost: bool,
 }
 
-/// Outputs at state x. With compression-only contact a would-be tension is removed from F_0 and from
-/// body 0's acceleration (the same clamp the integrator applies), so F_0 = Σ m_i (z_i'' + g) still holds.
+/// Outputs at state x, given the body accelerations there. With compression-only contact a would-be
+/// tension is removed from F_0; the caller's accelerations carry the same clamp (the integrator's
+/// right-hand side applies it to body 0), so F_0 = Σ m_i (z_i'' + g) still holds.
 #[inline(always)]
-pub fn sample(ss: &StateSpace, x: &State, compression_only: bool) -> Sample {
-    let y = ss.outputs * x;
-    let mut acc = [y[0], y[1], y[2], y[3]];
-    let mut seat = ss.static_seat_n + y[OUT_SEAT_FORCE];
+pub fn sample(
+    ss: &StateSpace,
+    x: &State,
+    acceleration_ms2: [f64; 4],
+    compression_only: bool,
+) -> Sample {
+    let mut seat = ss.static_seat_n + ss.seat_force_dynamic(x);
     let contact_lost = seat < 0.0;
     if compression_only && contact_lost {
-        acc[0] -= seat / ss.m0_kg;
         seat = 0.0;
     }
     Sample {
-        acceleration_ms2: acc,
+        acceleration_ms2,
         seat_force_n: seat,
-        l5s1_force_n: ss.static_l5s1_n + y[OUT_L5S1_FORCE],
+        l5s1_force_n: ss.static_l5s1_n + ss.l5s1_force_dynamic(x),
         contact_lost,
     }
 }

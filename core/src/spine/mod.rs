@@ -201,18 +201,27 @@ fn run(
         Integrator::Rk4 => {
             let n = rk4::sub_steps(dt, max_step);
             let rk = Rk4::new(&ss, dt, n, compression_only);
-            let (x, t) = integrate(
-                input,
-                &ss,
-                compression_only,
-                |x, a, b| rk.step(x, a, b),
-                sink,
-            );
+            let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
+                let k1 = rk.derivative(x, u0);
+                let acc = Rk4::accelerations(&k1, u0);
+                if let Some(u1) = u1 {
+                    rk.step_from(x, k1, u0, u1);
+                }
+                acc
+            };
+            let (x, t) = integrate(input, &ss, compression_only, advance, sink);
             (rk.h_s(), n, x, t)
         }
         Integrator::Exact => {
             let ex = ExactStep::new(&ss.a, &ss.b, dt);
-            let (x, t) = integrate(input, &ss, false, |x, a, b| ex.step(x, a, b), sink);
+            let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
+                let acc = ss.accelerations(x);
+                if let Some(u1) = u1 {
+                    ex.step(x, u0, u1);
+                }
+                acc
+            };
+            let (x, t) = integrate(input, &ss, false, advance, sink);
             (dt, 1, x, t)
         }
     };
@@ -242,25 +251,25 @@ fn run(
     })
 }
 
-/// Samples the outputs at each input instant, then steps to the next one (input linear in between).
+/// At each input instant: the outputs at x, then the step to the next instant (input linear in between).
+/// `advance(x, u_k, u_{k+1})` returns the body accelerations at x and steps x when there is a next sample.
 #[inline(always)]
 fn integrate(
     input: &[f32],
     ss: &StateSpace,
     compression_only: bool,
-    step: impl Fn(&mut State, f64, f64),
+    mut advance: impl FnMut(&mut State, f64, Option<f64>) -> [f64; 4],
     mut sink: impl FnMut(f64, &Sample),
 ) -> (State, Tracker) {
     let mut x = State::zeros();
     let mut tracker = Tracker::new();
     let mut it = input.iter().map(|&v| f64::from(v)).enumerate().peekable();
     while let Some((i, u0)) = it.next() {
-        let s = forces::sample(ss, &x, compression_only);
+        let x_k = x;
+        let acc = advance(&mut x, u0, it.peek().map(|&(_, u1)| u1));
+        let s = forces::sample(ss, &x_k, acc, compression_only);
         tracker.push(i, &s);
         sink(u0, &s);
-        if let Some(&(_, u1)) = it.peek() {
-            step(&mut x, u0, u1);
-        }
     }
     (x, tracker)
 }

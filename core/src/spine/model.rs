@@ -14,11 +14,6 @@ use nalgebra::{SMatrix, SVector};
 pub type State = SVector<f64, 8>;
 pub type Matrix8 = SMatrix<f64, 8, 8>;
 
-/// Index of each per-sample output in [`StateSpace::outputs`].
-pub const OUT_ACCEL: [usize; 4] = [0, 1, 2, 3];
-pub const OUT_SEAT_FORCE: usize = 4;
-pub const OUT_L5S1_FORCE: usize = 5;
-
 /// M⁻¹K-style matrices of the chain: [[k0+k1, −k1, 0, 0], [−k1, k1+k2, −k2, 0], [0, −k2, k2+k3, −k3], [0, 0, −k3, k3]].
 pub fn chain_matrix(e: [f64; 4]) -> SMatrix<f64, 4, 4> {
     let mut m = SMatrix::<f64, 4, 4>::zeros();
@@ -43,8 +38,11 @@ pub struct StateSpace {
     pub b: State,
     /// The lower half of A, −M⁻¹[K C]: absolute body accelerations z'' = accel · x.
     pub accel: SMatrix<f64, 4, 8>,
-    /// Dynamic outputs per state: rows z_0''..z_3'', F_0 − F_0,static, F_1 − F_1,static.
-    pub outputs: SMatrix<f64, 6, 8>,
+    /// k_0, c_0, k_1, c_1: the seat and L5/S1 elements (their forces are sparse in x).
+    pub k0: f64,
+    pub c0: f64,
+    pub k1: f64,
+    pub c1: f64,
     /// g·Σ m_i (seat) and g·Σ_{i≥1} m_i (L5/S1), N.
     pub static_seat_n: f64,
     pub static_l5s1_n: f64,
@@ -73,30 +71,36 @@ impl StateSpace {
             b[i] = -1.0;
         }
         let (kk, cc) = (p.k_n_m(), p.c_ns_m());
-        let mut outputs = SMatrix::<f64, 6, 8>::zeros();
-        outputs.fixed_view_mut::<4, 8>(0, 0).copy_from(&accel);
-        // F_0 = k0 (0 − y0) + c0 (0 − y0')
-        outputs[(OUT_SEAT_FORCE, 0)] = -kk[0];
-        outputs[(OUT_SEAT_FORCE, 4)] = -cc[0];
-        // F_1 = k1 (y0 − y1) + c1 (y0' − y1')
-        outputs[(OUT_L5S1_FORCE, 0)] = kk[1];
-        outputs[(OUT_L5S1_FORCE, 1)] = -kk[1];
-        outputs[(OUT_L5S1_FORCE, 4)] = cc[1];
-        outputs[(OUT_L5S1_FORCE, 5)] = -cc[1];
         Self {
             a,
             b,
             accel,
-            outputs,
+            k0: kk[0],
+            c0: cc[0],
+            k1: kk[1],
+            c1: cc[1],
             static_seat_n: G_MS2 * p.seated_mass_kg(),
             static_l5s1_n: G_MS2 * p.mass_above_l5s1_kg(),
             m0_kg: m[0],
         }
     }
 
-    /// Dynamic seat element force −k0 y0 − c0 y0' (tension negative).
-    #[inline]
+    /// Dynamic seat element force F_0 − g·Σm = k0 (0 − y0) + c0 (0 − y0') (tension negative).
+    #[inline(always)]
     pub fn seat_force_dynamic(&self, x: &State) -> f64 {
-        self.outputs.row(OUT_SEAT_FORCE).dot(&x.transpose())
+        -self.k0 * x[0] - self.c0 * x[4]
+    }
+
+    /// Dynamic L5/S1 force F_1 − g·Σ_{i≥1} m_i = k1 (y0 − y1) + c1 (y0' − y1').
+    #[inline(always)]
+    pub fn l5s1_force_dynamic(&self, x: &State) -> f64 {
+        self.k1 * (x[0] - x[1]) + self.c1 * (x[4] - x[5])
+    }
+
+    /// Absolute body accelerations z'' = −M⁻¹(K y + C y') of the linear model.
+    #[inline(always)]
+    pub fn accelerations(&self, x: &State) -> [f64; 4] {
+        let a = self.accel * x;
+        [a[0], a[1], a[2], a[3]]
     }
 }

@@ -41,7 +41,7 @@ impl<'a> Rk4<'a> {
     /// x' = A x + B u, with the seat element clamped at zero total force when contact is compression-only:
     /// the seat cannot pull, so body 0 gets back the tension −W − f_0 the linear element would have applied.
     #[inline(always)]
-    fn derivative(&self, x: &State, u: f64) -> State {
+    pub fn derivative(&self, x: &State, u: f64) -> State {
         let acc = self.ss.accel * x;
         let mut a0 = acc[0] - u;
         if self.compression_only {
@@ -62,9 +62,16 @@ impl<'a> Rk4<'a> {
         ])
     }
 
-    /// Advances one sample interval, input going linearly from u0 to u1.
-    #[inline]
-    pub fn step(&self, x: &mut State, u0: f64, u1: f64) {
+    /// Absolute body accelerations at x from the right-hand side there: z'' = y'' + u (clamp included).
+    #[inline(always)]
+    pub fn accelerations(k1: &State, u: f64) -> [f64; 4] {
+        [k1[4] + u, k1[5] + u, k1[6] + u, k1[7] + u]
+    }
+
+    /// Advances one sample interval, input going linearly from u0 to u1; `k1` = f(x, u0), which the
+    /// caller has already computed for the outputs at x.
+    #[inline(always)]
+    pub fn step_from(&self, x: &mut State, mut k1: State, u0: f64, u1: f64) {
         let h = self.h_s;
         let n = f64::from(self.sub_steps);
         let du = (u1 - u0) / n;
@@ -72,12 +79,21 @@ impl<'a> Rk4<'a> {
             let ua = u0 + du * f64::from(s);
             let um = ua + 0.5 * du;
             let ub = ua + du;
-            let k1 = self.derivative(x, ua);
+            if s > 0 {
+                k1 = self.derivative(x, ua);
+            }
             let k2 = self.derivative(&(*x + k1 * (0.5 * h)), um);
             let k3 = self.derivative(&(*x + k2 * (0.5 * h)), um);
             let k4 = self.derivative(&(*x + k3 * h), ub);
             *x += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         }
+    }
+
+    /// Advances one sample interval, input going linearly from u0 to u1.
+    #[inline]
+    pub fn step(&self, x: &mut State, u0: f64, u1: f64) {
+        let k1 = self.derivative(x, u0);
+        self.step_from(x, k1, u0, u1);
     }
 
     pub fn h_s(&self) -> f64 {
