@@ -400,6 +400,10 @@ fn bad_inputs_and_parameters_are_refused() {
         simulate(&[0.0, f32::NAN], rate(100.0), mass(75.0), &o),
         Err(SpineError::NonFiniteInput { index: 1 })
     );
+    assert_eq!(
+        simulate(&[0.0; 4], rate(0.5), mass(75.0), &o),
+        Err(SpineError::RateTooLow { rate_hz: 0.5 })
+    );
     let bad_step = SpineOptions {
         rk4_max_step_s: 0.0,
         ..SpineOptions::default()

@@ -28,6 +28,9 @@ use model::{State, StateSpace};
 use rk4::Rk4;
 use serde::{Deserialize, Serialize};
 
+/// Lowest sample rate the model accepts, Hz.
+pub const MIN_RATE_HZ: f64 = 1.0;
+
 /// What was wrong with a model run's inputs, or the run itself.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SpineError {
@@ -39,6 +42,10 @@ pub enum SpineError {
     EmptyInput,
     #[error("seat acceleration sample {index} is not a finite number")]
     NonFiniteInput { index: usize },
+    #[error(
+        "sample rate {rate_hz} Hz is below {MIN_RATE_HZ} Hz: the model's modes (5–42 Hz) cannot be followed"
+    )]
+    RateTooLow { rate_hz: f64 },
     #[error(
         "the {integrator:?} integration diverged (step {step_s} s): RK4 needs h ≤ 2.07 ms on this model; \
          leave sub-stepping on"
@@ -181,6 +188,10 @@ fn run(
     }
     if let Some(index) = input.iter().position(|v| !v.is_finite()) {
         return Err(SpineError::NonFiniteInput { index });
+    }
+    if fs.hz() < MIN_RATE_HZ {
+        // also bounds RK4's sub-steps per sample (≤ 1000)
+        return Err(SpineError::RateTooLow { rate_hz: fs.hz() });
     }
     let max_step = options.rk4_max_step_s;
     if max_step.is_nan() || max_step <= 0.0 {
