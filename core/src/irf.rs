@@ -24,6 +24,8 @@ pub const DENSITY_AGES_YEARS: [f64; 3] = [25.0, 45.0, 65.0];
 pub const DENSITIES_G_CM3: [f64; 3] = [0.30, 0.23, 0.18];
 /// Lowest apparent density the paper's sources report; the extrapolation never goes below it.
 pub const MIN_DENSITY_G_CM3: f64 = 0.05;
+/// Intervals of the report's IRF curve.
+const CURVE_STEPS: usize = 40;
 /// The paper's endurance limit, IRF %.
 pub const ENDURANCE_LIMIT_PERCENT: f64 = 30.0;
 
@@ -202,7 +204,7 @@ pub struct SeatRoute {
     pub total_stress_mpa: f64,
     pub percent: f64,
     pub a30_ms2: f64,
-    /// 0 to max(10 m/s², peak) in 0.25 m/s² steps.
+    /// 41 points from 0 to max(10 m/s², peak) (0.25 m/s² steps up to 10 m/s²).
     pub curve: Vec<CurvePoint>,
 }
 
@@ -322,9 +324,10 @@ pub fn report(
 ) -> IrfReport {
     let age = subject.age_years();
     let a = peak_seat_z_ms2.abs();
-    let top = a.max(10.0);
-    let n = (top / 0.25).ceil() as usize;
-    let grid: Vec<f64> = (0..=n).map(|i| (i as f64 * 0.25).min(top)).collect();
+    let top = if a.is_finite() { a.max(10.0) } else { 10.0 };
+    let grid: Vec<f64> = (0..=CURVE_STEPS)
+        .map(|i| top * i as f64 / CURVE_STEPS as f64)
+        .collect();
     let curve = irf_curve(age, &grid)
         .into_iter()
         .map(|(acceleration_ms2, percent)| CurvePoint {

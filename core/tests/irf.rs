@@ -159,7 +159,12 @@ fn model_route_on_a_silent_record_is_the_static_stress() {
     assert_eq!(r.age_years, 65.0);
     // the seat route at A = 0 is Eq. 2's intercept
     assert!((r.seat.percent - 100.0 * 0.27 / su).abs() < 1e-9);
-    assert!(r.seat.curve.len() >= 41);
+    assert_eq!(r.seat.curve.len(), 41);
+    assert_eq!(r.seat.curve[1].acceleration_ms2, 0.25);
+    // a huge peak keeps the curve bounded
+    let big = irf::evaluate(1e30, &[], fs, &s, &IrfParams::default());
+    assert_eq!(big.seat.curve.len(), 41);
+    assert_eq!(big.seat.curve[40].acceleration_ms2, 1e30);
     assert!(!r.assumptions.is_empty());
     // the JSON contract
     let json = serde_json::to_value(&r).unwrap();
