@@ -148,16 +148,10 @@ pub fn simulate(
     body_mass: BodyMass,
     options: &SpineOptions,
 ) -> Result<Simulation, SpineError> {
-    let mut series = Series::with_capacity(fs.hz(), seat_z_ms2.len());
+    let mut series = Series::zeroed(fs.hz(), seat_z_ms2.len());
+    let mut columns = series.columns_mut();
     let summary = run(seat_z_ms2, fs, body_mass, options, |u, s| {
-        series.seat_z_ms2.push(u as f32);
-        let [a0, a1, a2, a3] = s.acceleration_ms2;
-        series.pelvis_z_ms2.push(a0 as f32);
-        series.lower_torso_z_ms2.push(a1 as f32);
-        series.upper_torso_z_ms2.push(a2 as f32);
-        series.head_neck_z_ms2.push(a3 as f32);
-        series.seat_force_n.push(s.seat_force_n as f32);
-        series.l5s1_force_n.push(s.l5s1_force_n as f32);
+        columns.write(u, s)
     })?;
     Ok(Simulation { series, summary })
 }

@@ -1,5 +1,8 @@
 //! The model's full-rate time series (the CLI's `--series` CSV, the dashboard's plots).
 
+use super::forces::Sample;
+use std::slice::IterMut;
+
 /// One value per input sample: the seat input, absolute body accelerations (dynamic part, z up) and the
 /// total (static + dynamic) seat and L5/S1 compression forces.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -27,8 +30,9 @@ impl Series {
         "l5s1_force_n",
     ];
 
-    pub(crate) fn with_capacity(rate_hz: f64, n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
+    /// n zero samples per column (calloc'd: the pages are only touched when written).
+    pub(crate) fn zeroed(rate_hz: f64, n: usize) -> Self {
+        let v = || vec![0.0f32; n];
         Self {
             rate_hz,
             seat_z_ms2: v(),
@@ -38,6 +42,21 @@ impl Series {
             head_neck_z_ms2: v(),
             seat_force_n: v(),
             l5s1_force_n: v(),
+        }
+    }
+
+    /// A cursor writing one sample into every column at a time, in order.
+    pub(crate) fn columns_mut(&mut self) -> ColumnsMut<'_> {
+        ColumnsMut {
+            seat: self.seat_z_ms2.iter_mut(),
+            bodies: [
+                self.pelvis_z_ms2.iter_mut(),
+                self.lower_torso_z_ms2.iter_mut(),
+                self.upper_torso_z_ms2.iter_mut(),
+                self.head_neck_z_ms2.iter_mut(),
+            ],
+            seat_force: self.seat_force_n.iter_mut(),
+            l5s1_force: self.l5s1_force_n.iter_mut(),
         }
     }
 
@@ -78,5 +97,30 @@ impl Series {
             3 => Some(&self.head_neck_z_ms2),
             _ => None,
         }
+    }
+}
+
+/// Writes samples into a [`Series`] sized beforehand; samples past the end are dropped.
+pub(crate) struct ColumnsMut<'a> {
+    seat: IterMut<'a, f32>,
+    bodies: [IterMut<'a, f32>; 4],
+    seat_force: IterMut<'a, f32>,
+    l5s1_force: IterMut<'a, f32>,
+}
+
+impl ColumnsMut<'_> {
+    #[inline(always)]
+    pub fn write(&mut self, seat_z_ms2: f64, s: &Sample) {
+        let put = |it: &mut IterMut<'_, f32>, v: f64| {
+            if let Some(slot) = it.next() {
+                *slot = v as f32;
+            }
+        };
+        put(&mut self.seat, seat_z_ms2);
+        for (it, &a) in self.bodies.iter_mut().zip(&s.acceleration_ms2) {
+            put(it, a);
+        }
+        put(&mut self.seat_force, s.seat_force_n);
+        put(&mut self.l5s1_force, s.l5s1_force_n);
     }
 }
