@@ -13,6 +13,8 @@ use serde::{Deserialize, Serialize};
 /// Eq. 2: σ_tot = 0.16 A + 0.27 MPa (maximum stress, FE model at resonance).
 pub const EQ2_SLOPE_MPA_PER_MS2: f64 = 0.16;
 pub const EQ2_INTERCEPT_MPA: f64 = 0.27;
+/// Largest seat amplitude of the FE runs behind Eq. 2 (Fig. 7: 0.63–4 m/s²).
+pub const EQ2_FITTED_MAX_MS2: f64 = 4.0;
 /// Eq. 3: σ_tot = 0.13 A + 0.22 MPa (mean stress).
 pub const EQ3_SLOPE_MPA_PER_MS2: f64 = 0.13;
 pub const EQ3_INTERCEPT_MPA: f64 = 0.22;
@@ -349,6 +351,12 @@ pub fn report(
          (Eq. 2, maximum stress); A_30 from the same relation"
             .to_owned(),
     ];
+    if a > EQ2_FITTED_MAX_MS2 {
+        assumptions.push(format!(
+            "the peak {a:.3} m/s² is beyond the 0.63–4 m/s² over which Eq. 2 was fitted: the seat route \
+             extrapolates it linearly"
+        ));
+    }
     if model.is_some() {
         assumptions.push(format!(
             "model route: σ(t) = F_L5/S1(t) cos θ / S with the 4-body model's total (static + dynamic) \
