@@ -1,3 +1,6 @@
-fn main() {
-    println!("spinedose");
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    spinedose::cli::run(spinedose::cli::Cli::parse())
 }

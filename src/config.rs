@@ -1,0 +1,61 @@
+use clap::Args;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Settings of `spinedose serve`; every flag has a `SPINEDOSE_*` environment variable.
+#[derive(Args, Clone, Debug)]
+pub struct ServeConfig {
+    /// Address to listen on (port 0 picks a free port; the bound address is printed).
+    #[arg(long, env = "SPINEDOSE_BIND", default_value = "127.0.0.1:8080")]
+    pub bind: SocketAddr,
+    /// Directory holding the SQLite database and the initial API key; created when missing.
+    #[arg(long, env = "SPINEDOSE_DATA_DIR", default_value = "./data")]
+    pub data_dir: PathBuf,
+    /// Number of blocking worker threads computing assessments.
+    #[arg(long, env = "SPINEDOSE_WORKERS", default_value_t = 2)]
+    pub workers: usize,
+    /// Largest accepted recording upload, in MiB.
+    #[arg(long, env = "SPINEDOSE_MAX_UPLOAD_MB", default_value_t = 512)]
+    pub max_upload_mb: u64,
+    /// Queued assessments beyond which new ones are refused with 503 and Retry-After.
+    #[arg(long, env = "SPINEDOSE_MAX_QUEUED", default_value_t = 1000)]
+    pub max_queued: u32,
+    /// How long a worker's claim on a job lasts without a heartbeat, in seconds.
+    #[arg(long, env = "SPINEDOSE_LEASE_S", default_value_t = 30.0)]
+    pub lease_s: f64,
+    /// Attempts (claims) of a job before it is marked failed.
+    #[arg(long, env = "SPINEDOSE_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: u32,
+    /// On shutdown, how long running jobs may take to finish before they are released to the queue, in seconds.
+    #[arg(long, env = "SPINEDOSE_SHUTDOWN_GRACE_S", default_value_t = 10.0)]
+    pub shutdown_grace_s: f64,
+}
+
+impl ServeConfig {
+    /// The defaults of `spinedose serve` with another data directory and bind address (tests).
+    pub fn for_data_dir(data_dir: PathBuf, bind: SocketAddr) -> Self {
+        Self {
+            bind,
+            data_dir,
+            workers: 2,
+            max_upload_mb: 512,
+            max_queued: 1000,
+            lease_s: 30.0,
+            max_attempts: 3,
+            shutdown_grace_s: 10.0,
+        }
+    }
+
+    pub fn max_upload_bytes(&self) -> usize {
+        usize::try_from(self.max_upload_mb.saturating_mul(1024 * 1024)).unwrap_or(usize::MAX)
+    }
+
+    pub fn lease(&self) -> Duration {
+        Duration::from_secs_f64(self.lease_s.clamp(0.2, 86_400.0))
+    }
+
+    pub fn shutdown_grace(&self) -> Duration {
+        Duration::from_secs_f64(self.shutdown_grace_s.clamp(0.0, 3_600.0))
+    }
+}

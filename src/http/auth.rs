@@ -1,0 +1,36 @@
+//! Bearer API keys: the request's key is hashed (SHA-256) and looked up; the tenant it belongs to scopes
+//! every query of the request. Another tenant's ids are answered 404, never 403, so ids leak nothing.
+
+use super::ApiContext;
+use super::error::ApiError;
+use axum::extract::FromRequestParts;
+use axum::http::header;
+use axum::http::request::Parts;
+
+/// The authenticated tenant of a request.
+#[derive(Clone, Debug)]
+pub struct Tenant(pub String);
+
+impl FromRequestParts<ApiContext> for Tenant {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, ctx: &ApiContext) -> Result<Self, ApiError> {
+        let key = parts
+            .headers
+            .get(header::AUTHORIZATION)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| {
+                v.strip_prefix("Bearer ")
+                    .or_else(|| v.strip_prefix("bearer "))
+            })
+            .map(str::trim)
+            .filter(|k| !k.is_empty())
+            .ok_or(ApiError::Unauthorized)?;
+        let tenant = ctx
+            .store
+            .tenant_for_key(key)
+            .await?
+            .ok_or(ApiError::Unauthorized)?;
+        Ok(Tenant(tenant))
+    }
+}

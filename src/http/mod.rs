@@ -1,0 +1,44 @@
+//! The HTTP layer. Handlers take `State<ApiContext>` and a [`auth::Tenant`], return `Result<_, ApiError>`,
+//! and are registered with utoipa-axum so the OpenAPI document is generated from the same code.
+
+/// Assessments: submit (a queued job), get with progress and report, list, series.
+pub mod assessments;
+/// Bearer API key authentication and the request's tenant.
+pub mod auth;
+/// `ApiError` and the single place errors become problem+json.
+pub mod error;
+/// The OpenAPI document, the router built from annotated handlers, Swagger UI.
+pub mod openapi;
+/// `/healthz`, `/readyz`, `/metrics`, and the HTTP latency middleware.
+pub mod ops;
+/// SVG plots of an assessment (plotters).
+pub mod plots;
+/// Recordings: upload (streamed into chunked storage), get, list, delete.
+pub mod recordings;
+/// The dashboard's files, embedded in the binary.
+pub mod static_files;
+
+use crate::config::ServeConfig;
+use crate::store::Store;
+use metrics_exporter_prometheus::PrometheusHandle;
+use std::sync::Arc;
+use tokio::sync::Notify;
+
+/// What every handler can reach.
+#[derive(Clone)]
+pub struct ApiContext {
+    pub store: Store,
+    pub config: Arc<ServeConfig>,
+    /// Wakes an idle worker when an assessment is queued.
+    pub jobs_notify: Arc<Notify>,
+    pub metrics: PrometheusHandle,
+}
+
+/// Cursor pagination envelope.
+#[derive(serde::Serialize, utoipa::ToSchema)]
+pub struct Page<T> {
+    pub items: Vec<T>,
+    /// Pass as `cursor` to get the next page; absent on the last page.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub next_cursor: Option<String>,
+}

@@ -1,0 +1,72 @@
+//! The router, built from utoipa-annotated handlers so the OpenAPI document cannot drift from the code,
+//! and the document itself (`spinedose openapi`, `GET /api/openapi.json`, Swagger UI at `/docs`).
+
+use super::{ApiContext, assessments, ops, plots, recordings};
+use axum::extract::DefaultBodyLimit;
+use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+use utoipa::{Modify, OpenApi};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "spinedose",
+        description = "Lower-back risk of seat shock and vibration: ISO 2631-5 (S_ed, R), ISO 2631-1 / EU 2002/44/EC (a_w, VDV, A(8)), a 4-body spine model and the Ayari injury risk factor. Errors are RFC 9457 problem+json.",
+        license(name = "MIT OR Apache-2.0"),
+    ),
+    modifiers(&BearerAuth),
+    tags(
+        (name = "recordings", description = "Seat acceleration recordings"),
+        (name = "assessments", description = "Assessments (durable jobs), reports, series and plots"),
+        (name = "operations", description = "Health, readiness and metrics"),
+    )
+)]
+struct ApiDoc;
+
+struct BearerAuth;
+
+impl Modify for BearerAuth {
+    fn modify(&self, openapi: &mut utoipa::openapi::OpenApi) {
+        let components = openapi.components.get_or_insert_with(Default::default);
+        components.add_security_scheme(
+            "bearer",
+            SecurityScheme::Http(
+                HttpBuilder::new()
+                    .scheme(HttpAuthScheme::Bearer)
+                    .description(Some("An API key from `spinedose keys create`"))
+                    .build(),
+            ),
+        );
+    }
+}
+
+/// Every API route with its OpenAPI description. The upload route alone gets the upload body limit.
+pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
+    let uploads = OpenApiRouter::new()
+        .routes(routes!(recordings::upload, recordings::list_recordings))
+        .layer(DefaultBodyLimit::max(max_upload_bytes));
+    OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .merge(uploads)
+        .routes(routes!(
+            recordings::get_recording,
+            recordings::delete_recording
+        ))
+        .routes(routes!(assessments::create, assessments::list))
+        .routes(routes!(assessments::get))
+        .routes(routes!(assessments::series))
+        .routes(routes!(plots::plot))
+        .routes(routes!(ops::healthz))
+        .routes(routes!(ops::readyz))
+        .routes(routes!(ops::metrics))
+}
+
+/// The OpenAPI document of this build.
+pub fn openapi() -> utoipa::openapi::OpenApi {
+    api_router(1).split_for_parts().1
+}
+
+/// The document as YAML (what `spinedose openapi` prints and `openapi.yaml` holds).
+pub fn openapi_yaml() -> Result<String, String> {
+    openapi().to_yaml().map_err(|e| e.to_string())
+}

@@ -1,0 +1,257 @@
+use super::queue::{ClaimedJob, FinishError, Queue, StoredSeries};
+use crate::pipeline::{self, AssessFailure, AssessRequest, Computed};
+use crate::series::decimate_uniform;
+use crate::store::Store;
+use spinedose_core::{Recording, Warning};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+use tokio::sync::{Notify, watch};
+use tokio::task::JoinHandle;
+
+/// The computation a worker runs on a blocking thread (the core pipeline; tests may substitute one).
+pub type Compute = Arc<
+    dyn Fn(
+            Recording,
+            Vec<Warning>,
+            &AssessRequest,
+            &mut dyn FnMut(f64),
+        ) -> Result<Computed, AssessFailure>
+        + Send
+        + Sync,
+>;
+
+/// The production computation: `pipeline::assess`.
+pub fn core_compute() -> Compute {
+    Arc::new(pipeline::assess)
+}
+
+/// Points kept per stored signal (the series endpoint decimates further on request).
+pub const STORED_SERIES_POINTS: usize = 10_000;
+
+/// What a pool needs.
+#[derive(Clone)]
+pub struct WorkerContext {
+    pub store: Store,
+    pub queue: Queue,
+    pub compute: Compute,
+    /// Woken when a job is queued, so an idle worker does not wait for its poll interval.
+    pub notify: Arc<Notify>,
+    /// Becomes true on shutdown.
+    pub shutdown: watch::Receiver<bool>,
+    /// How long a running job may still take after shutdown before it is released.
+    pub grace: Duration,
+}
+
+/// `n` workers: each an async loop that claims a job and computes it on a blocking thread, so at most
+/// `n` assessments run at once and none on a tokio worker thread.
+pub fn spawn_pool(n: usize, ctx: WorkerContext) -> Vec<JoinHandle<()>> {
+    let run = uuid::Uuid::new_v4().simple().to_string();
+    (0..n.max(1))
+        .map(|i| {
+            let ctx = ctx.clone();
+            let id = format!("{}-{}-w{i}", std::process::id(), &run[..8]);
+            tokio::spawn(worker_loop(id, ctx))
+        })
+        .collect()
+}
+
+const POLL: Duration = Duration::from_millis(500);
+
+async fn worker_loop(worker: String, mut ctx: WorkerContext) {
+    tracing::info!(worker = %worker, "worker started");
+    loop {
+        if *ctx.shutdown.borrow() {
+            break;
+        }
+        match ctx.queue.claim(&worker).await {
+            Ok(Some(job)) => run_job(&worker, &mut ctx, job).await,
+            Ok(None) => {
+                let notify = ctx.notify.clone();
+                tokio::select! {
+                    _ = notify.notified() => {}
+                    _ = tokio::time::sleep(POLL) => {}
+                    _ = ctx.shutdown.changed() => {}
+                }
+            }
+            Err(e) => {
+                tracing::error!(worker = %worker, error = %e, "claiming a job failed");
+                tokio::time::sleep(POLL).await;
+            }
+        }
+    }
+    tracing::info!(worker = %worker, "worker stopped");
+}
+
+fn problem(job: &str, kind: &str, title: &str, status: u16, detail: &str) -> serde_json::Value {
+    serde_json::json!({
+        "type": format!("/problems/{kind}"),
+        "title": title,
+        "status": status,
+        "detail": detail,
+        "instance": format!("/api/v1/assessments/{job}"),
+    })
+}
+
+type Outcome = Result<(String, Vec<StoredSeries>), AssessFailure>;
+
+fn compute_blocking(
+    compute: &Compute,
+    recording: Recording,
+    warnings: Vec<Warning>,
+    request: &AssessRequest,
+    progress: &AtomicU64,
+) -> Outcome {
+    let mut report_progress =
+        |p: f64| progress.store(p.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
+    let computed = compute(recording, warnings, request, &mut report_progress)?;
+    let report = serde_json::to_string(&computed.report)
+        .map_err(|e| AssessFailure(format!("report not serialisable: {e}")))?;
+    let series = computed
+        .series
+        .iter()
+        .filter_map(|s| {
+            let points = decimate_uniform(&s.values, s.rate_hz, STORED_SERIES_POINTS);
+            serde_json::to_string(&points)
+                .ok()
+                .map(|json| StoredSeries {
+                    signal: s.name.to_owned(),
+                    json,
+                })
+        })
+        .collect();
+    Ok((report, series))
+}
+
+async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
+    let started = Instant::now();
+    let span = tracing::info_span!("job", job = %job.id, attempt = job.attempt, worker = %worker);
+    let _enter = span.enter();
+    tracing::info!("job claimed");
+    let request: AssessRequest = match serde_json::from_str(&job.request) {
+        Ok(r) => r,
+        Err(e) => {
+            let p = problem(
+                &job.id,
+                "bad-request",
+                "Stored request unreadable",
+                500,
+                &e.to_string(),
+            );
+            log_finish(ctx.queue.fail(&job.id, worker, &p).await);
+            return;
+        }
+    };
+    let (recording, summary) = match ctx.store.load_recording(&job.recording_id).await {
+        Ok(r) => r,
+        Err(e) => {
+            tracing::error!(error = %e, "loading the recording failed; job released");
+            if let Err(e) = ctx.queue.release(&job.id, worker).await {
+                tracing::error!(error = %e, "releasing the job failed");
+            }
+            tokio::time::sleep(POLL).await;
+            return;
+        }
+    };
+    let warnings: Vec<Warning> = serde_json::from_str::<serde_json::Value>(&summary)
+        .ok()
+        .and_then(|v| serde_json::from_value(v.get("warnings")?.clone()).ok())
+        .unwrap_or_default();
+
+    let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
+    let compute = ctx.compute.clone();
+    let progress_in = progress.clone();
+    let job_id = job.id.clone();
+    let mut task = tokio::task::spawn_blocking(move || {
+        catch_unwind(AssertUnwindSafe(|| {
+            compute_blocking(&compute, recording, warnings, &request, &progress_in)
+        }))
+        .map_err(|panic| {
+            let msg = panic
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_owned());
+            tracing::error!(job = %job_id, panic = %msg, "assessment panicked");
+            msg
+        })
+    });
+
+    let beat = (ctx.queue.lease() / 3).min(Duration::from_secs(1));
+    let mut heartbeat = tokio::time::interval(beat);
+    heartbeat.tick().await;
+    let mut deadline: Option<tokio::time::Instant> = None;
+    let result = loop {
+        let shutting_down = deadline.is_some();
+        tokio::select! {
+            r = &mut task => break r,
+            _ = heartbeat.tick() => {
+                let p = f64::from_bits(progress.load(Ordering::Relaxed));
+                match ctx.queue.heartbeat(&job.id, worker, p).await {
+                    Ok(true) => {}
+                    Ok(false) => tracing::warn!("lease lost; the result will be discarded"),
+                    Err(e) => tracing::error!(error = %e, "heartbeat failed"),
+                }
+            }
+            _ = ctx.shutdown.changed(), if !shutting_down => {
+                deadline = Some(tokio::time::Instant::now() + ctx.grace);
+            }
+            _ = tokio::time::sleep_until(deadline.unwrap_or_else(tokio::time::Instant::now)), if shutting_down => {
+                tracing::warn!("shutdown: job released to the queue unfinished");
+                if let Err(e) = ctx.queue.release(&job.id, worker).await {
+                    tracing::error!(error = %e, "releasing the job failed");
+                }
+                return;
+            }
+        }
+    };
+    let finish = match result {
+        Ok(Ok(Ok((report, series)))) => ctx.queue.complete(&job.id, worker, &report, &series).await,
+        Ok(Ok(Err(AssessFailure(detail)))) => {
+            let p = problem(
+                &job.id,
+                "assessment-failed",
+                "Assessment failed",
+                422,
+                &detail,
+            );
+            ctx.queue.fail(&job.id, worker, &p).await
+        }
+        Ok(Err(panic)) => {
+            let p = problem(
+                &job.id,
+                "internal",
+                "Internal error",
+                500,
+                &format!("the computation panicked: {panic}"),
+            );
+            ctx.queue.fail(&job.id, worker, &p).await
+        }
+        Err(join) => {
+            let p = problem(
+                &job.id,
+                "internal",
+                "Internal error",
+                500,
+                &join.to_string(),
+            );
+            ctx.queue.fail(&job.id, worker, &p).await
+        }
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    let outcome = if finish.is_ok() {
+        "finished"
+    } else {
+        "discarded"
+    };
+    metrics::histogram!("spinedose_job_duration_seconds", "outcome" => outcome).record(elapsed);
+    tracing::info!(elapsed_s = elapsed, "job {outcome}");
+    log_finish(finish);
+}
+
+fn log_finish(r: Result<(), FinishError>) {
+    if let Err(e) = r {
+        tracing::warn!(error = %e, "job not finished");
+    }
+}

@@ -1,0 +1,23 @@
+//! spinedose: the service and CLI around `spinedose-core`.
+//!
+//! The async runtime only accepts, stores and serves; every computation (decoding an upload, assessing a
+//! recording) runs on blocking threads.
+
+/// The clap command line: `serve | analyze | openapi | keys`.
+pub mod cli;
+/// Settings of `spinedose serve` (flags and `SPINEDOSE_*` environment variables).
+pub mod config;
+/// The HTTP layer: router, one file per resource, problem+json errors, auth, OpenAPI.
+pub mod http;
+/// The durable job queue (a job row per assessment, leases) and the bounded blocking worker pool.
+pub mod jobs;
+/// The one place that calls the numerical core: decode an upload, assess a recording.
+pub mod pipeline;
+/// Min/max decimation of model time series for plots and the series endpoint.
+pub mod series;
+/// Building the application (database, workers, listener) and running it until a shutdown signal.
+pub mod startup;
+/// SQLite persistence: connection, migrations, keys, recordings (chunked), assessments and results.
+pub mod store;
+/// JSON logs with tracing-subscriber and the Prometheus recorder.
+pub mod telemetry;

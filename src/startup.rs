@@ -1,0 +1,208 @@
+//! Building the application (data directory, database, first key, worker pool, router, listener) and
+//! running it until a shutdown signal: stop accepting, let running jobs finish within the grace period
+//! (else release them to the queue), close the database.
+
+use crate::config::ServeConfig;
+use crate::http::error::{panic_response, render_problems};
+use crate::http::openapi::api_router;
+use crate::http::ops::track_latency;
+use crate::http::{ApiContext, static_files};
+use crate::jobs::queue::Queue;
+use crate::jobs::worker::{Compute, WorkerContext, core_compute, spawn_pool};
+use crate::store::{Store, StoreError};
+use axum::Router;
+use axum::http::Request;
+use axum::middleware;
+use std::future::Future;
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use tokio::net::TcpListener;
+use tokio::sync::{Notify, watch};
+use tokio::task::JoinHandle;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::trace::TraceLayer;
+use utoipa_swagger_ui::SwaggerUi;
+
+/// Why the application could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum StartError {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("cannot listen on {addr}: {source}")]
+    Bind {
+        addr: SocketAddr,
+        source: std::io::Error,
+    },
+    #[error("cannot write {path}: {source}")]
+    KeyFile {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("server: {0}")]
+    Serve(std::io::Error),
+}
+
+/// A built application, listening but not yet serving.
+pub struct Application {
+    listener: TcpListener,
+    addr: SocketAddr,
+    router: Router,
+    store: Store,
+    config: Arc<ServeConfig>,
+    worker_ctx: WorkerContext,
+    shutdown_tx: watch::Sender<bool>,
+    initial_key: Option<String>,
+}
+
+fn write_key_file(path: &Path, key: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    #[cfg(unix)]
+    use std::os::unix::fs::OpenOptionsExt;
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true).create(true).truncate(true);
+    #[cfg(unix)]
+    options.mode(0o600);
+    let mut file = options.open(path)?;
+    writeln!(file, "{key}")
+}
+
+impl Application {
+    /// Builds the application with the core pipeline as the workers' computation.
+    pub async fn build(config: ServeConfig) -> Result<Self, StartError> {
+        Self::build_with(config, core_compute()).await
+    }
+
+    /// Builds the application with another computation (tests: a panicking one).
+    pub async fn build_with(config: ServeConfig, compute: Compute) -> Result<Self, StartError> {
+        let store = Store::open(&config.data_dir).await?;
+        let initial_key = store.create_initial_key().await?;
+        if let Some(key) = &initial_key {
+            let path = config.data_dir.join("initial-api-key");
+            write_key_file(&path, key).map_err(|source| StartError::KeyFile { path, source })?;
+        }
+        let config = Arc::new(config);
+        let (shutdown_tx, shutdown_rx) = watch::channel(false);
+        let notify = Arc::new(Notify::new());
+        let ctx = ApiContext {
+            store: store.clone(),
+            config: config.clone(),
+            jobs_notify: notify.clone(),
+            metrics: crate::telemetry::metrics_handle(),
+        };
+        let router = router(ctx, config.max_upload_bytes());
+        let worker_ctx = WorkerContext {
+            store: store.clone(),
+            queue: Queue::new(store.clone(), config.lease(), config.max_attempts),
+            compute,
+            notify,
+            shutdown: shutdown_rx,
+            grace: config.shutdown_grace(),
+        };
+        let listener = TcpListener::bind(config.bind)
+            .await
+            .map_err(|source| StartError::Bind {
+                addr: config.bind,
+                source,
+            })?;
+        let addr = listener.local_addr().map_err(|source| StartError::Bind {
+            addr: config.bind,
+            source,
+        })?;
+        Ok(Self {
+            listener,
+            addr,
+            router,
+            store,
+            config,
+            worker_ctx,
+            shutdown_tx,
+            initial_key,
+        })
+    }
+
+    /// The bound address (the real port when bound to port 0).
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// The key created for tenant `default` on first start with an empty database.
+    pub fn initial_key(&self) -> Option<&str> {
+        self.initial_key.as_deref()
+    }
+
+    pub fn store(&self) -> &Store {
+        &self.store
+    }
+
+    /// Serves and runs the workers until `shutdown` resolves.
+    pub async fn run_until_stopped(
+        self,
+        shutdown: impl Future<Output = ()> + Send + 'static,
+    ) -> Result<(), StartError> {
+        let workers: Vec<JoinHandle<()>> = spawn_pool(self.config.workers, self.worker_ctx);
+        let tx = self.shutdown_tx;
+        let signal = async move {
+            shutdown.await;
+            tracing::info!(
+                "shutdown requested: no new connections; running jobs finish or are released"
+            );
+            let _ = tx.send(true);
+        };
+        let served = axum::serve(self.listener, self.router)
+            .with_graceful_shutdown(signal)
+            .await;
+        for w in workers {
+            let _ = w.await;
+        }
+        self.store.close().await;
+        tracing::info!("stopped");
+        served.map_err(StartError::Serve)
+    }
+}
+
+/// The whole HTTP application: API routes, OpenAPI document and Swagger UI, the dashboard, middleware.
+pub fn router(ctx: ApiContext, max_upload_bytes: usize) -> Router {
+    let (api, openapi) = api_router(max_upload_bytes).split_for_parts();
+    api.route_layer(middleware::from_fn(track_latency))
+        .merge(SwaggerUi::new("/docs").url("/api/openapi.json", openapi))
+        .fallback(static_files::serve)
+        .with_state(ctx)
+        .layer(CatchPanicLayer::custom(panic_response))
+        .layer(middleware::from_fn(render_problems))
+        .layer(
+            TraceLayer::new_for_http().make_span_with(|request: &Request<_>| {
+                let request_id = request
+                    .headers()
+                    .get("x-request-id")
+                    .and_then(|v| v.to_str().ok())
+                    .unwrap_or("");
+                tracing::info_span!("request", method = %request.method(), uri = %request.uri(), request_id = %request_id)
+            }),
+        )
+        .layer(PropagateRequestIdLayer::x_request_id())
+        .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
+}
+
+/// Resolves on SIGTERM or ctrl-c.
+pub async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {}
+        _ = term => {}
+    }
+}
