@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 use tokio::sync::{Notify, watch};
 use tokio::task::JoinHandle;
+use tracing::Instrument;
 
 /// The computation a worker runs on a blocking thread (the core pipeline; tests may substitute one).
 pub type Compute = Arc<
@@ -66,7 +67,10 @@ async fn worker_loop(worker: String, mut ctx: WorkerContext) {
             break;
         }
         match ctx.queue.claim(&worker).await {
-            Ok(Some(job)) => run_job(&worker, &mut ctx, job).await,
+            Ok(Some(job)) => {
+                let span = tracing::info_span!("job", job = %job.id, attempt = job.attempt, worker = %worker);
+                run_job(&worker, &mut ctx, job).instrument(span).await
+            }
             Ok(None) => {
                 let notify = ctx.notify.clone();
                 tokio::select! {
@@ -126,8 +130,6 @@ fn compute_blocking(
 
 async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
     let started = Instant::now();
-    let span = tracing::info_span!("job", job = %job.id, attempt = job.attempt, worker = %worker);
-    let _enter = span.enter();
     tracing::info!("job claimed");
     let request: AssessRequest = match serde_json::from_str(&job.request) {
         Ok(r) => r,

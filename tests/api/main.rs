@@ -1,0 +1,8 @@
+//! API integration tests: a real server per test on port 0, a real SQLite file, real HTTP.
+
+mod assessments;
+mod auth;
+mod errors;
+mod helpers;
+mod openapi;
+mod recordings;

@@ -1,0 +1,37 @@
+use crate::helpers::spawn_app;
+
+/// `openapi.yaml` at the repository root is the output of `spinedose openapi`.
+#[test]
+fn openapi_yaml_matches_the_code() {
+    let generated = spinedose::http::openapi::openapi_yaml().expect("document renders");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("openapi.yaml");
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == generated,
+        "openapi.yaml is out of date with the code: regenerate it with `cargo run -- openapi > openapi.yaml`"
+    );
+}
+
+#[tokio::test]
+async fn document_and_docs_are_served() {
+    let app = spawn_app().await;
+    let doc: serde_json::Value = app
+        .client
+        .get(app.url("/api/openapi.json"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert!(doc["paths"]["/api/v1/assessments/{id}"]["get"].is_object());
+    assert!(doc["components"]["securitySchemes"]["bearer"].is_object());
+    let docs = app.client.get(app.url("/docs/")).send().await.unwrap();
+    assert_eq!(docs.status(), 200);
+    assert!(docs.text().await.unwrap().contains("swagger"));
+    let health = app.client.get(app.url("/healthz")).send().await.unwrap();
+    assert_eq!(health.status(), 200);
+    let ready = app.client.get(app.url("/readyz")).send().await.unwrap();
+    assert_eq!(ready.status(), 200);
+    app.stop().await;
+}
