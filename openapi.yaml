@@ -567,10 +567,10 @@ components:
         recording_id:
           type: string
         report:
-          type:
-          - object
-          - 'null'
-          description: The report when status is done (the same object `spinedose analyze` prints).
+          oneOf:
+          - $ref: '#/components/schemas/Report'
+            description: The report when status is done (the same object `spinedose analyze` prints).
+          - type: 'null'
         request:
           type: object
         started_at:
@@ -579,6 +579,53 @@ components:
           - 'null'
         status:
           $ref: '#/components/schemas/Status'
+    Axis:
+      type: string
+      description: 'ISO 2631-1 basicentric seat axes: x fore-aft, y lateral, z vertical (positive up).'
+      enum:
+      - x
+      - y
+      - z
+    AxisDose:
+      type: object
+      description: One axis' peaks and doses.
+      required:
+      - peaks
+      - dose_ms2
+      - daily_dose_ms2
+      - max_peak_ms2
+      properties:
+        daily_dose_ms2:
+          type: number
+          format: double
+          description: D_kd = D_k (t_d/t_m)^(1/6), m/s².
+        dose_ms2:
+          type: number
+          format: double
+          description: D_k over the measured period t_m, m/s².
+        max_peak_ms2:
+          type: number
+          format: double
+          description: The largest peak A_ik, m/s² (0 without peaks).
+        peaks:
+          type: integer
+          format: int64
+          description: Number of peaks A_ik (half cycles counted by the peak rule).
+          minimum: 0
+    AxisDoses:
+      type: object
+      description: Schema-only mirror of `Xyz<AxisDose>` (Xyz itself has no schema).
+      required:
+      - x
+      - y
+      - z
+      properties:
+        x:
+          $ref: '#/components/schemas/AxisDose'
+        y:
+          $ref: '#/components/schemas/AxisDose'
+        z:
+          $ref: '#/components/schemas/AxisDose'
     AxisMeans:
       type: object
       description: 'Mean per axis in m/s² (≈ 9.81 on z for a DC-coupled sensor: the detected gravity).'
@@ -596,6 +643,104 @@ components:
         z:
           type: number
           format: double
+    BodySummary:
+      type: object
+      description: One body's absolute (dynamic, z up) acceleration extremes.
+      required:
+      - name
+      - acceleration_ms2
+      properties:
+        acceleration_ms2:
+          $ref: '#/components/schemas/Extremes'
+        name:
+          type: string
+    Class:
+      type: string
+      description: Where an exposure stands against a profile's action and limit values.
+      enum:
+      - below_action
+      - above_action
+      - above_limit
+    ComplexPole:
+      type: object
+      description: A complex-conjugate pole pair s = −ζω_n ± jω_n√(1−ζ²).
+      required:
+      - f_n_hz
+      - zeta
+      properties:
+        f_n_hz:
+          type: number
+          format: double
+          description: f_n = |s| / 2π, Hz.
+        zeta:
+          type: number
+          format: double
+          description: ζ = −Re(s) / |s|.
+    Conventions:
+      type: object
+      description: How the result was obtained; the fields marked "set by the caller" describe steps done before `evaluate`.
+      required:
+      - peak_rule
+      - sampling_rate_hz
+      - coefficients
+      - initial_state
+      - dose_scaling
+      properties:
+        coefficients:
+          type: string
+          description: Which model coefficients were used and where they come from.
+        dose_scaling:
+          type: string
+          description: How t_m is counted and how the axes are combined.
+        gravity_removal:
+          type:
+          - string
+          - 'null'
+          description: Gravity/DC removal applied before resampling (set by the caller; `evaluate` cannot see it).
+        initial_state:
+          type: string
+          description: Initial state of the z network and the x/y filters.
+        peak_rule:
+          type: string
+          description: The half-cycle peak rule ([`PEAK_RULE`]).
+        resampler:
+          type:
+          - string
+          - 'null'
+          description: Resampler that brought the record to 160 Hz (set by the caller).
+        sampling_rate_hz:
+          type: number
+          format: double
+          description: Rate of the lumbar models, Hz (always 160).
+    CurvePoint:
+      type: object
+      description: One point of the IRF-vs-acceleration curve.
+      required:
+      - acceleration_ms2
+      - percent
+      properties:
+        acceleration_ms2:
+          type: number
+          format: double
+        percent:
+          type: number
+          format: double
+    Edition:
+      type: string
+      description: The edition the result follows; serialises as `"2004"`.
+      enum:
+      - '2004'
+    Eu2002_44:
+      type: object
+      description: Directive 2002/44/EC classes (strict >) under the report's profile.
+      required:
+      - a8
+      - vdv
+      properties:
+        a8:
+          $ref: '#/components/schemas/Class'
+        vdv:
+          $ref: '#/components/schemas/Class'
     ExposureBody:
       type: object
       description: Exposure; every field defaults as in the CLI (8 h, 240 days, from age 20 for 45 years).
@@ -622,12 +767,328 @@ components:
           format: double
           description: Whole years.
       additionalProperties: false
+    ExposureSection:
+      type: object
+      description: The exposure and subject the figures assume (every default filled in).
+      required:
+      - daily_exposure_h
+      - days_per_year
+      - age_start_years
+      - exposure_years
+      - age_years
+      - body_mass_kg
+      properties:
+        age_start_years:
+          type: number
+          format: double
+        age_years:
+          type: number
+          format: double
+        body_mass_kg:
+          type: number
+          format: double
+        daily_exposure_h:
+          type: number
+          format: double
+        days_per_year:
+          type: number
+          format: double
+        exposure_years:
+          type: integer
+          format: int32
+          minimum: 0
+    Extremes:
+      type: object
+      description: Maximum and minimum of a signal.
+      required:
+      - max
+      - min
+      properties:
+        max:
+          type: number
+          format: double
+        min:
+          type: number
+          format: double
+    ForceSummary:
+      type: object
+      description: Extremes of a total force over the record.
+      required:
+      - static
+      - max
+      - min
+      - t_max_s
+      - t_min_s
+      properties:
+        max:
+          type: number
+          format: double
+        min:
+          type: number
+          format: double
+        static:
+          type: number
+          format: double
+          description: The static part g·Σ m_i of the bodies the element carries, N.
+        t_max_s:
+          type: number
+          format: double
+          description: Time of the maximum (first occurrence), s from the first sample.
+        t_min_s:
+          type: number
+          format: double
+          description: Time of the minimum (first occurrence), s.
+    Format:
+      type: string
+      description: Layout of an uploaded file.
+      enum:
+      - csv
+      - json
+      - raw-f32le
+    GravityRemoval:
+      type: string
+      description: What to subtract before the assessments (`--gravity-removal mean|none`).
+      enum:
+      - mean
+      - none
     GravityRemovalName:
       type: string
       description: How gravity/DC is removed before the assessment (`mean` by default, as the CLI).
       enum:
       - mean
       - none
+    HealthGuidance:
+      type: object
+      description: Where the daily values sit against the ISO 2631-1 Annex B caution zone (guidance, not a limit).
+      required:
+      - zone
+      - a8
+      - vdv
+      properties:
+        a8:
+          $ref: '#/components/schemas/ZonePosition'
+        vdv:
+          $ref: '#/components/schemas/ZonePosition'
+        zone:
+          $ref: '#/components/schemas/HealthGuidanceZone'
+    HealthGuidanceZone:
+      type: object
+      description: |-
+        ISO 2631-1:1997 Annex B.3 health guidance caution zone for 8 h daily exposure (informative).
+
+        Guidance, not a limit: below the zone health effects have not been clearly documented, within it caution
+        is advised, above it health risks are likely. Bounds differ between readings of Figure B.1
+        (0.43–0.87 m/s² and 8.5–17 m/s^1.75 here), so they are configuration.
+      required:
+      - label
+      - a8_lower_ms2
+      - a8_upper_ms2
+      - vdv_lower_ms175
+      - vdv_upper_ms175
+      properties:
+        a8_lower_ms2:
+          type: number
+          format: double
+        a8_upper_ms2:
+          type: number
+          format: double
+        label:
+          type: string
+        vdv_lower_ms175:
+          type: number
+          format: double
+        vdv_upper_ms175:
+          type: number
+          format: double
+    InputSection:
+      type: object
+      description: 'What was analysed: the recording as read, and what conditioning did to it.'
+      required:
+      - sample_rate_hz
+      - samples
+      - duration_s
+      - offsets_removed_ms2
+      - gravity_removal
+      - warnings
+      properties:
+        duration_s:
+          type: number
+          format: double
+          description: t_m = N / f_s.
+        gravity_detected:
+          oneOf:
+          - $ref: '#/components/schemas/Axis'
+            description: The axis whose mean is about ±1 g, if any (a DC-coupled sensor), whatever `gravity_removal` is.
+          - type: 'null'
+        gravity_removal:
+          $ref: '#/components/schemas/GravityRemoval'
+        offsets_removed_ms2:
+          $ref: '#/components/schemas/Xyz_f64'
+          description: The per-axis mean that was subtracted (≈ +9.81 on z for a DC-coupled sensor); zeros with `none`.
+        sample_rate_hz:
+          type: number
+          format: double
+          description: f_s of the recording as read (before any resampling for ISO 2631-5).
+        samples:
+          type: integer
+          format: int64
+          description: N per axis.
+          minimum: 0
+        warnings:
+          type: array
+          items:
+            $ref: '#/components/schemas/Warning'
+    Integrator:
+      type: string
+      description: Time integration scheme.
+      enum:
+      - rk4
+      - exact
+    IrfReport:
+      type: object
+      description: The report's `irf` section.
+      required:
+      - sigma_u_mpa
+      - density_g_cm3
+      - age_years
+      - disc_area_mm2
+      - posture_deg
+      - seat
+      - assumptions
+      properties:
+        age_years:
+          type: number
+          format: double
+        assumptions:
+          type: array
+          items:
+            type: string
+        density_g_cm3:
+          type: number
+          format: double
+        disc_area_mm2:
+          type: number
+          format: double
+        model:
+          oneOf:
+          - $ref: '#/components/schemas/ModelRouteReport'
+            description: None when no L5/S1 force series was given.
+          - type: 'null'
+        posture_deg:
+          type: number
+          format: double
+        seat:
+          $ref: '#/components/schemas/SeatRoute'
+        sigma_u_mpa:
+          type: number
+          format: double
+    Iso2631_1Report:
+      type: object
+      description: The report's `iso2631_1` section.
+      required:
+      - axes
+      - a8_ms2
+      - a8_axis
+      - vdv_daily_ms175
+      - vdv_axis
+      - vector_sum_ms2
+      - hse_points
+      - eu_2002_44
+      - profile
+      - thresholds
+      - health_guidance
+      - additional_methods
+      - measured_s
+      - exposure_s
+      properties:
+        a8_axis:
+          type: string
+        a8_ms2:
+          type: number
+          format: double
+          description: 'Daily A(8): the highest axis A_j(8) (k included).'
+        additional_methods:
+          type: boolean
+          description: Any axis calls for the additional methods.
+        axes:
+          type: object
+        eu_2002_44:
+          $ref: '#/components/schemas/Eu2002_44'
+        exposure_s:
+          type: number
+          format: double
+          description: T_exp, the daily exposure time.
+        health_guidance:
+          $ref: '#/components/schemas/HealthGuidance'
+        hse_points:
+          type: number
+          format: double
+          description: HSE exposure points of the daily A(8).
+        measured_s:
+          type: number
+          format: double
+          description: T_meas = N / f_s.
+        profile:
+          type: string
+          description: Name of the threshold profile used (`eu`, `de`).
+        thresholds:
+          $ref: '#/components/schemas/LimitProfile'
+          description: The thresholds used.
+        vdv_axis:
+          type: string
+        vdv_daily_ms175:
+          type: number
+          format: double
+          description: 'Daily VDV: the highest axis (k included).'
+        vector_sum_ms2:
+          type: number
+          format: double
+          description: 'a_v = (Σ k_j² a_wj²)^½ with k = (1.4, 1.4, 1.0): informative only, never used for A(8).'
+    Iso2631_5Report:
+      type: object
+      description: The report's `iso2631_5` section.
+      required:
+      - edition
+      - axes
+      - s_ed_mpa
+      - s_ed_risk
+      - r
+      - r_risk
+      - r_by_year
+      - measured_s
+      - daily_exposure_s
+      - conventions
+      properties:
+        axes:
+          $ref: '#/components/schemas/AxisDoses'
+        conventions:
+          $ref: '#/components/schemas/Conventions'
+        daily_exposure_s:
+          type: number
+          format: double
+          description: 't_d: the daily exposure the doses were scaled to, s.'
+        edition:
+          $ref: '#/components/schemas/Edition'
+        measured_s:
+          type: number
+          format: double
+          description: 't_m: the measured duration the doses were computed over, s.'
+        r:
+          type: number
+          format: double
+          description: R at the end of the working life.
+        r_by_year:
+          type: array
+          items:
+            $ref: '#/components/schemas/YearR'
+        r_risk:
+          $ref: '#/components/schemas/Risk'
+        s_ed_mpa:
+          type: number
+          format: double
+          description: S_ed, MPa.
+        s_ed_risk:
+          $ref: '#/components/schemas/Risk'
     Labels:
       type: object
       description: Labels a client attaches to a recording.
@@ -645,6 +1106,67 @@ components:
           type:
           - string
           - 'null'
+    LimitProfile:
+      type: object
+      description: Named exposure action and limit values per axis (A(8) in m/s², VDV in m/s^1.75).
+      required:
+      - name
+      - source
+      - a8_action_ms2
+      - a8_limit_ms2
+      - vdv_action_ms175
+      - vdv_limit_ms175
+      properties:
+        a8_action_ms2:
+          type: object
+        a8_limit_ms2:
+          type: object
+        name:
+          type: string
+          description: The profile's name as accepted by [`std::str::FromStr`] (`eu`, `de`).
+        source:
+          type: string
+          description: Where the values come from.
+        vdv_action_ms175:
+          type: object
+        vdv_limit_ms175:
+          type: object
+    MassScaling:
+      type: string
+      description: How the model follows a body mass other than the set's nominal one.
+      enum:
+      - proportional
+      - masses_only
+    ModelRouteReport:
+      type: object
+      description: 'The model route: the 4-body model''s total L5/S1 force as stress.'
+      required:
+      - max_stress_mpa
+      - max_percent
+      - peaks_above_30
+      - time_above_30_s
+      - static_stress_mpa
+      properties:
+        max_percent:
+          type: number
+          format: double
+        max_stress_mpa:
+          type: number
+          format: double
+        peaks_above_30:
+          type: integer
+          format: int64
+          description: |-
+            Excursions above IRF 30 %: each run of consecutive samples above the limit counts once, so ripple
+            on one shock is one peak.
+          minimum: 0
+        static_stress_mpa:
+          type: number
+          format: double
+          description: σ of the static force alone (the silent-record value), MPa.
+        time_above_30_s:
+          type: number
+          format: double
     NewAssessment:
       type: object
       description: What to assess.
@@ -703,10 +1225,10 @@ components:
               recording_id:
                 type: string
               report:
-                type:
-                - object
-                - 'null'
-                description: The report when status is done (the same object `spinedose analyze` prints).
+                oneOf:
+                - $ref: '#/components/schemas/Report'
+                  description: The report when status is done (the same object `spinedose analyze` prints).
+                - type: 'null'
               request:
                 type: object
               started_at:
@@ -767,7 +1289,7 @@ components:
                   format: int64
                   minimum: 0
                 source:
-                  type: object
+                  $ref: '#/components/schemas/SourceInfo'
                   description: What the decoder learnt about the source (time column, start time, columns, …).
                 units:
                   type: string
@@ -781,6 +1303,22 @@ components:
           - string
           - 'null'
           description: Pass as `cursor` to get the next page; absent on the last page.
+    Poles:
+      type: object
+      description: 'The poles of A: conjugate pairs (one entry per pair, by f_n) and real poles (s⁻¹, ascending |s|).'
+      required:
+      - complex
+      - real_s
+      properties:
+        complex:
+          type: array
+          items:
+            $ref: '#/components/schemas/ComplexPole'
+        real_s:
+          type: array
+          items:
+            type: number
+            format: double
     Problem:
       type: object
       description: RFC 9457 problem details; `line`, `column` and `field` locate a bad upload or request field.
@@ -860,7 +1398,7 @@ components:
             format: int64
             minimum: 0
           source:
-            type: object
+            $ref: '#/components/schemas/SourceInfo'
             description: What the decoder learnt about the source (time column, start time, columns, …).
           units:
             type: string
@@ -869,6 +1407,77 @@ components:
             items:
               $ref: '#/components/schemas/WarningView'
       description: What the service stored.
+    Report:
+      type: object
+      required:
+      - software
+      - input
+      - exposure
+      properties:
+        exposure:
+          $ref: '#/components/schemas/ExposureSection'
+        input:
+          $ref: '#/components/schemas/InputSection'
+        irf:
+          oneOf:
+          - $ref: '#/components/schemas/IrfReport'
+          - type: 'null'
+        iso2631_1:
+          oneOf:
+          - $ref: '#/components/schemas/Iso2631_1Report'
+          - type: 'null'
+        iso2631_5:
+          oneOf:
+          - $ref: '#/components/schemas/Iso2631_5Report'
+          - type: 'null'
+        software:
+          type: string
+          description: The software that computed this report, `spinedose <version>`.
+        spine:
+          oneOf:
+          - $ref: '#/components/schemas/SpineReport'
+          - type: 'null'
+    Risk:
+      type: string
+      description: Probability class of an adverse health effect.
+      enum:
+      - low
+      - moderate
+      - high
+    SeatContact:
+      type: string
+      description: Buttock–seat contact law.
+      enum:
+      - linear
+      - compression_only
+    SeatRoute:
+      type: object
+      description: The seat route (the paper's).
+      required:
+      - peak_acceleration_ms2
+      - total_stress_mpa
+      - percent
+      - a30_ms2
+      - curve
+      properties:
+        a30_ms2:
+          type: number
+          format: double
+        curve:
+          type: array
+          items:
+            $ref: '#/components/schemas/CurvePoint'
+          description: 0 to max(10 m/s², peak) in 0.25 m/s² steps.
+        peak_acceleration_ms2:
+          type: number
+          format: double
+        percent:
+          type: number
+          format: double
+        total_stress_mpa:
+          type: number
+          format: double
+          description: Eq. 2 at the peak, MPa.
     SeriesPoints:
       type: object
       description: 'A decimated signal: times in seconds and values, of equal length.'
@@ -900,6 +1509,119 @@ components:
             type: string
             description: 'Unit of `values`: m/s² for accelerations, N for forces.'
       description: A model time series, min/max decimated.
+    SourceInfo:
+      type: object
+      description: Where the samples came from and what the parser decided.
+      required:
+      - format
+      - units
+      - rows
+      - sample_rate_inferred
+      - columns
+      - warnings
+      properties:
+        columns:
+          type: array
+          items:
+            type: string
+          description: Source columns used for x, y, z (before axis mapping).
+        format:
+          $ref: '#/components/schemas/Format'
+        rows:
+          type: integer
+          format: int64
+          description: Data rows (samples) read from the file.
+          minimum: 0
+        sample_rate_inferred:
+          type: boolean
+          description: True when the rate came from the timestamps, false when it was declared.
+        start_time:
+          type:
+          - string
+          - 'null'
+          description: ISO 8601 time of the first sample when the file had absolute times.
+        time_column:
+          oneOf:
+          - $ref: '#/components/schemas/TimeKind'
+          - type: 'null'
+        units:
+          $ref: '#/components/schemas/Units'
+        warnings:
+          type: array
+          items:
+            $ref: '#/components/schemas/Warning'
+    SpineReport:
+      type: object
+      description: The report's `spine` section.
+      required:
+      - model
+      - body_mass_kg
+      - mass_scaling
+      - integrator
+      - contact
+      - step_s
+      - sub_steps_per_sample
+      - natural_frequencies_hz
+      - poles
+      - seated_mass_kg
+      - mass_above_l5s1_kg
+      - seat_force_n
+      - l5s1_force_n
+      - bodies
+      - seat_contact_lost_s
+      - negative_seat_force
+      properties:
+        bodies:
+          type: array
+          items:
+            $ref: '#/components/schemas/BodySummary'
+          description: 'Bottom-up: pelvis, lower_torso, upper_torso, head_neck (absolute acceleration, dynamic part).'
+        body_mass_kg:
+          type: number
+          format: double
+        contact:
+          $ref: '#/components/schemas/SeatContact'
+        integrator:
+          $ref: '#/components/schemas/Integrator'
+          description: The integrator actually used (RK4 when contact is compression-only).
+        l5s1_force_n:
+          $ref: '#/components/schemas/ForceSummary'
+        mass_above_l5s1_kg:
+          type: number
+          format: double
+        mass_scaling:
+          $ref: '#/components/schemas/MassScaling'
+        model:
+          type: string
+          description: Parameter set name, e.g. "boileau-rakheja-1998".
+        natural_frequencies_hz:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Undamped natural frequencies eig(K, M) of the scaled model, Hz.
+        negative_seat_force:
+          type: boolean
+          description: Whether the linear seat element would pull at any sample (F_0 < 0).
+        poles:
+          $ref: '#/components/schemas/Poles'
+        seat_contact_lost_s:
+          type: number
+          format: double
+          description: Time the linear seat element spends in tension (linear contact) or off the seat (compression-only), s.
+        seat_force_n:
+          $ref: '#/components/schemas/ForceSummary'
+        seated_mass_kg:
+          type: number
+          format: double
+        step_s:
+          type: number
+          format: double
+          description: 'Integration step h, s (RK4: the sub-step).'
+        sub_steps_per_sample:
+          type: integer
+          format: int32
+          minimum: 0
     Status:
       type: string
       description: Job state.
@@ -923,6 +1645,36 @@ components:
           - 'null'
           format: double
       additionalProperties: false
+    TimeKind:
+      type: string
+      description: How a file's time column is written.
+      enum:
+      - relative_seconds
+      - relative_millis
+      - epoch_seconds
+      - epoch_millis
+      - iso8601
+    Units:
+      type: string
+      description: Units of the acceleration values in a file; everything downstream is m/s².
+      enum:
+      - m/s2
+      - g
+      - mg
+    Warning:
+      type: object
+      description: |-
+        A quality note that does not stop the assessment (the report's `input.warnings[]`).
+
+        `code` is a stable snake_case identifier scripts can match on; `message` is for people.
+      required:
+      - code
+      - message
+      properties:
+        code:
+          type: string
+        message:
+          type: string
     WarningView:
       type: object
       description: A warning that did not stop decoding.
@@ -934,6 +1686,56 @@ components:
           type: string
         message:
           type: string
+    Xyz_f64:
+      type: object
+      description: 'One value per axis; serialises as `{"x": .., "y": .., "z": ..}` as the report contract wants.'
+      required:
+      - x
+      - y
+      - z
+      properties:
+        x:
+          type: number
+          format: double
+        y:
+          type: number
+          format: double
+        z:
+          type: number
+          format: double
+    YearR:
+      type: object
+      description: R accumulated up to one year of exposure.
+      required:
+      - year
+      - age
+      - s_u_mpa
+      - r
+      properties:
+        age:
+          type: number
+          format: double
+          description: b + i, years.
+        r:
+          type: number
+          format: double
+          description: R after years 1..=i.
+        s_u_mpa:
+          type: number
+          format: double
+          description: S_ui = 6.75 − 0.066 (b + i), MPa.
+        year:
+          type: integer
+          format: int32
+          description: 'i: year of exposure, 1..=n.'
+          minimum: 0
+    ZonePosition:
+      type: string
+      description: Position of an exposure relative to the caution zone (bounds inclusive inside the zone).
+      enum:
+      - below
+      - within
+      - above
   securitySchemes:
     bearer:
       type: http

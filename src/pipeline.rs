@@ -2,7 +2,10 @@
 //! Both are blocking computations; callers run them on blocking threads.
 
 use serde::{Deserialize, Serialize};
-use spinedose_core::{ExposureInput, Recording, SubjectInput, Warning};
+use spinedose_core::assessment::{self, Assessment, AssessmentOptions};
+use spinedose_core::condition::GravityRemoval;
+use spinedose_core::ingest::{self, AxisMap, Decoded, Format, IngestOptions, Units};
+use spinedose_core::{ExposureInput, Recording, SampleRate, SubjectInput, Warning};
 use std::io::Read;
 
 /// Decoding options from the upload's query string (all optional; inferred when absent).
@@ -14,6 +17,8 @@ pub struct DecodeRequest {
     pub axis_map: Option<String>,
     pub file_name: Option<String>,
     pub resample_irregular: bool,
+    /// Content-Length when known (lets the decoder reserve its vectors once).
+    pub size_hint_bytes: Option<u64>,
 }
 
 /// A decoded upload: the recording, what the decoder learnt about the source, its warnings.
@@ -108,84 +113,99 @@ pub fn validate(request: &AssessRequest) -> Result<(), spinedose_core::ExposureE
     Ok(())
 }
 
-/// Decodes an upload (blocking: reads `reader` to its end).
-pub fn decode(
-    mut reader: impl Read,
-    request: &DecodeRequest,
-) -> Result<DecodedUpload, DecodeFailure> {
-    interim::decode(&mut reader, request)
+fn parameter<T: std::str::FromStr>(
+    field: &str,
+    value: Option<&str>,
+) -> Result<Option<T>, DecodeFailure>
+where
+    T::Err: std::fmt::Display,
+{
+    value
+        .map(|v| {
+            v.parse::<T>()
+                .map_err(|e| DecodeFailure::parameter(field, e.to_string()))
+        })
+        .transpose()
 }
 
-/// Runs the whole assessment (blocking); `progress` receives 0..1.
+/// Decodes an upload (blocking: reads `reader` to its end).
+pub fn decode(reader: impl Read, request: &DecodeRequest) -> Result<DecodedUpload, DecodeFailure> {
+    let options = IngestOptions {
+        format: parameter::<Format>("format", request.format.as_deref())?,
+        file_name: request.file_name.clone(),
+        units: parameter::<Units>("units", request.units.as_deref())?,
+        sample_rate: request
+            .sample_rate_hz
+            .map(SampleRate::new)
+            .transpose()
+            .map_err(|e| DecodeFailure::parameter("sample_rate_hz", e.to_string()))?,
+        axis_map: parameter::<AxisMap>("axis_map", request.axis_map.as_deref())?
+            .unwrap_or_default(),
+        resample_irregular: request.resample_irregular,
+        size_hint_bytes: request.size_hint_bytes,
+    };
+    let Decoded { recording, source } =
+        ingest::decode(reader, &options).map_err(|e| DecodeFailure {
+            bad_parameter: false,
+            message: e.to_string(),
+            line: e.line,
+            column: e.column,
+            field: e.field.clone(),
+        })?;
+    let warnings = source.warnings.clone();
+    Ok(DecodedUpload {
+        recording,
+        format: source.format.as_str().to_owned(),
+        units: source.units.to_string(),
+        source: serde_json::to_value(&source).unwrap_or_default(),
+        warnings,
+    })
+}
+
+/// Runs the whole assessment (blocking); `progress` receives 0..1. Keeps the model series for plots.
 pub fn assess(
     recording: Recording,
     source_warnings: Vec<Warning>,
     request: &AssessRequest,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Computed, AssessFailure> {
-    interim::assess(recording, source_warnings, request, progress)
-}
-
-/// Stand-in until the core's ingest and assessment land on main.
-mod interim {
-    use super::*;
-
-    #[derive(Deserialize)]
-    struct JsonLayout {
-        sample_rate_hz: f64,
-        #[serde(default)]
-        units: Option<String>,
-        x: Vec<f32>,
-        y: Vec<f32>,
-        z: Vec<f32>,
-    }
-
-    pub fn decode(
-        reader: &mut dyn Read,
-        request: &DecodeRequest,
-    ) -> Result<DecodedUpload, DecodeFailure> {
-        let json: JsonLayout = serde_json::from_reader(reader).map_err(|e| DecodeFailure {
-            bad_parameter: false,
-            message: e.to_string(),
-            line: Some(e.line() as u64),
-            column: Some(e.column() as u64),
-            field: None,
-        })?;
-        let rate =
-            spinedose_core::SampleRate::new(request.sample_rate_hz.unwrap_or(json.sample_rate_hz))
-                .map_err(|e| DecodeFailure::parameter("sample_rate_hz", e.to_string()))?;
-        let recording =
-            Recording::new(rate, json.x, json.y, json.z).map_err(|e| DecodeFailure {
-                bad_parameter: false,
-                message: e.to_string(),
-                line: None,
-                column: None,
-                field: None,
-            })?;
-        Ok(DecodedUpload {
-            recording,
-            format: "json".into(),
-            units: json.units.unwrap_or_else(|| "m/s2".into()),
-            source: serde_json::json!({}),
-            warnings: vec![],
+    let exposure = request
+        .exposure
+        .parse()
+        .map_err(|e| AssessFailure(e.to_string()))?;
+    let subject = request
+        .subject
+        .parse(&exposure)
+        .map_err(|e| AssessFailure(e.to_string()))?;
+    let mut options = AssessmentOptions::new(exposure, subject);
+    options.gravity_removal = match request.gravity_removal {
+        GravityRemovalName::Mean => GravityRemoval::Mean,
+        GravityRemovalName::None => GravityRemoval::None,
+    };
+    options.keep_series = true;
+    let Assessment { report, series } =
+        assessment::assess(recording, source_warnings, &options, progress)
+            .map_err(|e| AssessFailure(e.to_string()))?;
+    let report =
+        serde_json::to_value(&report).map_err(|e| AssessFailure(format!("report: {e}")))?;
+    let series = series
+        .map(|s| {
+            let rate_hz = s.rate_hz;
+            let signal = |name, values| Signal {
+                name,
+                rate_hz,
+                values,
+            };
+            vec![
+                signal("seat_z", s.seat_z_ms2),
+                signal("pelvis_z", s.pelvis_z_ms2),
+                signal("lower_torso_z", s.lower_torso_z_ms2),
+                signal("upper_torso_z", s.upper_torso_z_ms2),
+                signal("head_neck_z", s.head_neck_z_ms2),
+                signal("seat_force", s.seat_force_n),
+                signal("l5s1_force", s.l5s1_force_n),
+            ]
         })
-    }
-
-    pub fn assess(
-        recording: Recording,
-        _w: Vec<Warning>,
-        _r: &AssessRequest,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<Computed, AssessFailure> {
-        progress(0.5);
-        let z = recording.axis(spinedose_core::Axis::Z).to_vec();
-        Ok(Computed {
-            report: serde_json::json!({"input": {"samples": recording.len()}}),
-            series: vec![Signal {
-                name: "seat_z",
-                rate_hz: recording.rate().hz(),
-                values: z,
-            }],
-        })
-    }
+        .unwrap_or_default();
+    Ok(Computed { report, series })
 }

@@ -3,12 +3,28 @@
 //! No I/O beyond `std::io::Read` for parsers, no async, no database: every function here is a computation on
 //! values, so the service, the CLI, the tests and the benchmarks all call the same code.
 
+/// The whole pipeline: Recording + Exposure + Subject → Report (and the model's series).
+pub mod assessment;
 /// Axis names, per-axis triples and quality warnings shared by every stage.
 pub mod axes;
+/// Conditioning: DC/gravity removal, anti-aliased resampling, clipping and gravity flags.
+pub mod condition;
 /// Exposure (daily hours, days per year, working life) and subject (age, body mass) inputs, parsed.
 pub mod exposure;
+/// Reading CSV, telematics JSON and raw f32 recordings into a `Recording`, with located errors.
+pub mod ingest;
+/// Ayari et al.'s Injury Risk Factor: σ_u(age), the seat route and the spine-model route.
+pub mod irf;
+/// ISO 2631-1:1997 / Directive 2002/44/EC: Wk/Wd/Wc weightings, a_w, MTVV, VDV, A(8), daily VDV, classes.
+pub mod iso2631_1;
+/// ISO 2631-5:2004: lumbar SDOF/RNN responses, peaks, D_k, D_kd, S_ed and R by year.
+pub mod iso2631_5;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
+/// The report contract: the JSON object `analyze` prints and the API returns.
+pub mod report;
+/// The 4-body seated-occupant spine model: parameters, state space, RK4 and exact integrators, forces, modes, FRFs.
+pub mod spine;
 
 pub use axes::{Axis, Warning, Xyz};
 pub use exposure::{BodyMass, Exposure, ExposureError, ExposureInput, Subject, SubjectInput};

@@ -24,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Run the HTTP service.
     Serve(ServeConfig),
+    /// Assess one recording file and print the report (JSON).
+    Analyze(crate::analyze::AnalyzeArgs),
     /// Print the OpenAPI document (YAML).
     Openapi,
     /// Manage API keys.
@@ -66,6 +68,7 @@ fn runtime() -> Result<tokio::runtime::Runtime, ExitCode> {
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Analyze(args) => crate::analyze::run(args),
         Command::Openapi => match crate::http::openapi::openapi_yaml() {
             Ok(yaml) => {
                 print!("{yaml}");

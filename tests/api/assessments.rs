@@ -45,7 +45,7 @@ async fn upload_assess_poll_gives_a_report_series_plots_and_metrics() {
         .await
         .unwrap();
     let n = s["values"].as_array().unwrap().len();
-    assert!(n <= 100 && n >= 50, "{n} points");
+    assert!((50..=100).contains(&n), "{n} points");
     assert_eq!(s["t_s"].as_array().unwrap().len(), n);
     problem(
         app.get(&format!("/api/v1/assessments/{aid}/series/nonsense"))

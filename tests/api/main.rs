@@ -3,6 +3,7 @@
 mod assessments;
 mod auth;
 mod errors;
+mod flow;
 mod helpers;
 mod openapi;
 mod recordings;
