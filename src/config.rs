@@ -30,6 +30,10 @@ pub struct ServeConfig {
     /// On shutdown, how long running jobs may take to finish before they are released to the queue, in seconds.
     #[arg(long, env = "SPINEDOSE_SHUTDOWN_GRACE_S", default_value_t = 10.0)]
     pub shutdown_grace_s: f64,
+    /// Test hook: a worker holds each job this long (heartbeating) before computing, so a crash test can
+    /// kill the process while a job runs.
+    #[arg(long, env = "SPINEDOSE_DEBUG_JOB_DELAY_MS", default_value_t = 0, hide = true)]
+    pub debug_job_delay_ms: u64,
 }
 
 impl ServeConfig {
@@ -44,6 +48,7 @@ impl ServeConfig {
             lease_s: 30.0,
             max_attempts: 3,
             shutdown_grace_s: 10.0,
+            debug_job_delay_ms: 0,
         }
     }
 

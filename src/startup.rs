@@ -71,7 +71,19 @@ fn write_key_file(path: &Path, key: &str) -> std::io::Result<()> {
 impl Application {
     /// Builds the application with the core pipeline as the workers' computation.
     pub async fn build(config: ServeConfig) -> Result<Self, StartError> {
-        Self::build_with(config, core_compute()).await
+        let compute = match config.debug_job_delay_ms {
+            0 => core_compute(),
+            ms => {
+                let inner = core_compute();
+                let delay = std::time::Duration::from_millis(ms);
+                let delayed: Compute = Arc::new(move |recording, warnings, request, progress| {
+                    std::thread::sleep(delay);
+                    inner(recording, warnings, request, progress)
+                });
+                delayed
+            }
+        };
+        Self::build_with(config, compute).await
     }
 
     /// Builds the application with another computation (tests: a panicking one).
