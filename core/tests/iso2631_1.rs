@@ -377,6 +377,26 @@ fn sine_on_each_axis_gives_annex_b_a_w_a8_from_the_highest_axis_and_the_vector_s
     assert!((r.axes.z.mtvv_ms2.unwrap() / r.axes.z.a_w_ms2 - 1.0).abs() < 0.02);
     assert!(!r.additional_methods);
     assert_eq!(r.eu_2002_44.a8, Class::BelowAction);
+    // The JSON contract: snake_case names, weightings "Wd"/"Wk", axes "x"/"y"/"z", classes in snake_case.
+    let json = serde_json::to_value(&r).unwrap();
+    assert_eq!(json["axes"]["x"]["weighting"], "Wd");
+    assert_eq!(json["axes"]["z"]["weighting"], "Wk");
+    assert_eq!(json["axes"]["x"]["k"], 1.4);
+    assert_eq!(json["a8_axis"], "x");
+    assert_eq!(json["eu_2002_44"]["a8"], "below_action");
+    assert_eq!(json["profile"], "eu");
+    for key in [
+        "a_w_ms2",
+        "crest_factor",
+        "mtvv_ms2",
+        "vdv_ms175",
+        "a8_ms2",
+        "vdv_daily_ms175",
+    ] {
+        assert!(json["axes"]["y"][key].is_number(), "{key}");
+    }
+    let back: iso2631_1::Iso2631_1Report = serde_json::from_value(json).unwrap();
+    assert_eq!(back, r);
 }
 
 fn activity(a_w: Xyz<f64>, vdv: Xyz<f64>, exposure_h: f64, measured_h: f64) -> Activity {
