@@ -120,7 +120,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         file_name: Some(name.clone()),
         units: args.units,
         sample_rate,
-        axis_map: args.axes.clone(),
+        axis_map: args.axes,
         resample_irregular: args.resample_irregular,
     };
     let decoded = if name == "-" {

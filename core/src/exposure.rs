@@ -87,7 +87,7 @@ impl Exposure {
             ));
         }
         let n = finite("exposure_years", exposure_years)?;
-        if n.fract() != 0.0 || n < 1.0 || n > 100.0 {
+        if n.fract() != 0.0 || !(1.0..=100.0).contains(&n) {
             return Err(err(
                 "exposure_years",
                 format!("must be a whole number of years from 1 to 100, got {n}"),
