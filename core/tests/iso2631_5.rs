@@ -364,6 +364,9 @@ fn streamed_evaluate_equals_the_buffered_chain() {
     assert_eq!(report.axes.y.peaks, py.len() as u64);
     assert_eq!(report.axes.z.peaks, pz.len() as u64);
     assert_within(report.axes.z.daily_dose_ms2, daily.z, 1e-12, "D_zd");
+    // Bit-identical: evaluate may run on a wider vector unit (AVX2), but performs the same IEEE operations.
+    assert_eq!(report.axes.z.dose_ms2, dose_ms2(&pz));
+    assert_eq!(report.axes.y.dose_ms2, dose_ms2(&py));
     assert_within(report.axes.x.dose_ms2, dose_ms2(&px), 1e-12, "D_x");
     let s_ed = s_ed_mpa(daily);
     assert_within(report.s_ed_mpa, s_ed, 1e-12, "S_ed");

@@ -10,6 +10,7 @@ pub mod peaks;
 pub mod risk;
 pub mod rnn;
 pub mod sdof;
+mod stream;
 
 pub use dose::{
     ExposureCondition, M_MPA_PER_MS2, SixthPowerNorm, combine_daily_doses, daily_dose_ms2,
@@ -154,41 +155,6 @@ pub struct Iso2631_5Report {
     pub conventions: Conventions,
 }
 
-/// One axis' peak rule feeding D_k as the response streams past.
-struct AxisAccumulator {
-    detector: PeakDetector,
-    dose: SixthPowerNorm,
-}
-
-impl AxisAccumulator {
-    fn new(polarity: Polarity) -> Self {
-        Self {
-            detector: PeakDetector::new(polarity),
-            dose: SixthPowerNorm::new(),
-        }
-    }
-
-    #[inline]
-    fn push(&mut self, response_ms2: f64) {
-        if let Some(peak) = self.detector.push(response_ms2) {
-            self.dose.push(peak);
-        }
-    }
-
-    fn finish(mut self, t_d_s: f64, t_m_s: f64) -> AxisDose {
-        if let Some(peak) = self.detector.finish() {
-            self.dose.push(peak);
-        }
-        let dose_ms2 = self.dose.value();
-        AxisDose {
-            peaks: self.dose.count(),
-            dose_ms2,
-            daily_dose_ms2: daily_dose_ms2(dose_ms2, t_d_s, t_m_s),
-            max_peak_ms2: self.dose.max(),
-        }
-    }
-}
-
 /// ISO 2631-5:2004 for one exposure condition: x/y SDOF and z network responses, peaks, D_k, D_kd, S_ed, R.
 ///
 /// `recording_160hz` is the conditioned (mean-removed) seat signal at exactly 160 Hz; t_m is its duration
@@ -204,22 +170,7 @@ pub fn evaluate(
     }
     let t_m_s = recording_160hz.duration_s();
     let t_d_s = exposure.daily_exposure_s();
-    // One pass over the three axes: the x/y filters' work overlaps the z network's sample-to-sample
-    // dependency chain, and each seat sample is read once.
-    let (mut sdof_x, mut sdof_y, mut rnn_z) =
-        (LumbarSdof::new(), LumbarSdof::new(), LumbarRnn::new());
-    let mut acc = Xyz::new(
-        AxisAccumulator::new(Polarity::BothSigns),
-        AxisAccumulator::new(Polarity::BothSigns),
-        AxisAccumulator::new(Polarity::PositiveOnly),
-    );
-    let seat = recording_160hz.axes();
-    for ((&x, &y), &z) in seat.x.iter().zip(&seat.y).zip(&seat.z) {
-        acc.x.push(sdof_x.step(f64::from(x)));
-        acc.y.push(sdof_y.step(f64::from(y)));
-        acc.z.push(rnn_z.step(f64::from(z)));
-    }
-    let axes = acc.map(|_, a| a.finish(t_d_s, t_m_s));
+    let axes = stream::axis_doses(recording_160hz.axes(), t_d_s, t_m_s);
     let s_ed = s_ed_mpa(Xyz::new(
         axes.x.daily_dose_ms2,
         axes.y.daily_dose_ms2,
