@@ -1,9 +1,16 @@
 //! ISO 2631-5:2004: lumbar spine response to multiple shocks, daily equivalent static compression S_ed and
 //! the adverse-health-effect factor R.
 //!
-//! Chain: 160 Hz seat signal (mean removed by the pipeline) → lumbar responses (x, y: [`sdof`]; z: [`rnn`]) →
-//! half-cycle [`peaks`] → [`dose`] D_k, D_kd, S_ed → [`risk`] R by year and classes. [`evaluate`] streams the
-//! chain sample by sample: no full-length response buffer is allocated.
+//! Chain: 160 Hz seat signal (mean removed by the pipeline) → lumbar responses (x, y: [`sdof`]; z: [`rnn`])
+//! → half-cycle [`peaks`] → [`dose`] D_k, D_kd, S_ed → [`risk`] R by year and classes. [`evaluate`] streams
+//! the chain sample by sample: no full-length response buffer is allocated.
+//!
+//! [`sdof`]: crate::iso2631_5::sdof
+//! [`rnn`]: crate::iso2631_5::rnn
+//! [`peaks`]: crate::iso2631_5::peaks
+//! [`dose`]: crate::iso2631_5::dose
+//! [`risk`]: crate::iso2631_5::risk
+//! [`evaluate`]: crate::iso2631_5::evaluate
 
 pub mod dose;
 pub mod peaks;

@@ -1,7 +1,7 @@
 //! z lumbar response: the ISO 2631-5:2004 recurrent neural network at 160 Hz.
 //!
-//! u_j(t) = tanh( Σ_{k=1..4} w[k][j]·A_lz(t−k) + Σ_{k=5..12} w[k][j]·A_sz(t−k+4) + w[13][j] ), j = 1..7,
-//! A_lz(t) = Σ_j W_j·u_j(t) + W_8. Weights as published (Project Chrono `ChISO2631_5_Wz`, BSD-3). The current
+//! `u_j(t) = tanh( Σ_{k=1..4} w[k][j]·A_lz(t−k) + Σ_{k=5..12} w[k][j]·A_sz(t−k+4) + w[13][j] )`, j = 1..7,
+//! `A_lz(t) = Σ_j W_j·u_j(t) + W_8`. Weights as published (Project Chrono `ChISO2631_5_Wz`, BSD-3). The current
 //! seat sample does not enter A_lz(t); the history starts at zero. Units are m/s², z positive up: the network
 //! is nonlinear, so neither may be changed by scaling the result.
 
@@ -125,7 +125,8 @@ const TANH_SATURATION: f64 = 20.0;
 
 /// tanh on every lane as (e − 1)/(e + 1), e = exp(2x): branch-free so the hidden layer vectorises.
 ///
-/// Absolute error ≤ 4·10⁻¹⁶ (2 ulp of 1) against `f64::tanh` (a test sweeps it); about 10× faster than 7 libm calls.
+/// Absolute error ≤ 4·10⁻¹⁶ (2 ulp of 1) against `f64::tanh` (a test sweeps it); the network step runs about
+/// 2× faster than with libm's tanh (measured on the 8-hour benchmark record).
 #[inline(always)]
 fn tanh_lanes(x: [f64; LANES]) -> [f64; LANES] {
     x.map(|x| {

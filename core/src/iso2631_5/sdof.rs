@@ -12,7 +12,7 @@ pub const NATURAL_FREQUENCY_HZ: f64 = 2.125;
 /// ζ: damping ratio of the x/y lumbar SDOF model.
 pub const DAMPING_RATIO: f64 = 0.22;
 
-/// Difference-equation coefficients: y[n] = b0 u[n] + b1 u[n−1] + b2 u[n−2] − a1 y[n−1] − a2 y[n−2].
+/// Difference-equation coefficients: `y[n] = b0 u[n] + b1 u[n−1] + b2 u[n−2] − a1 y[n−1] − a2 y[n−2]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SdofCoefficients {
     pub b0: f64,
