@@ -438,3 +438,20 @@ fn bad_inputs_and_parameters_are_refused() {
     broken["bodies"][0]["mass_kg"] = serde_json::json!(-3.0);
     assert!(serde_json::from_value::<ModelParams>(broken).is_err());
 }
+
+#[test]
+fn a_constant_seat_acceleration_settles_to_the_added_weight() {
+    // steady state under a_s = 1 m/s²: every body accelerates with the seat, so F_0 = Σm (g + 1) and
+    // F_1 = Σ_{i≥1} m_i (g + 1) (closed form), and the static deflection is −K⁻¹M·1 (a_s = const)
+    let input = vec![1.0f32; 3000];
+    for integrator in [Integrator::Rk4, Integrator::Exact] {
+        let sim = run(&input, 1000.0, &opts(integrator));
+        let end = sim.series.len() - 1;
+        let seat = f64::from(sim.series.seat_force_n[end]);
+        let l5s1 = f64::from(sim.series.l5s1_force_n[end]);
+        assert!((seat - 55.2 * (G_MS2 + 1.0)).abs() < 1e-3, "{integrator:?} seat {seat}");
+        assert!((l5s1 - 42.42 * (G_MS2 + 1.0)).abs() < 1e-3, "{integrator:?} l5s1 {l5s1}");
+        let head = f64::from(sim.series.head_neck_z_ms2[end]);
+        assert!((head - 1.0).abs() < 1e-5);
+    }
+}

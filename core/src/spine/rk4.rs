@@ -100,3 +100,19 @@ impl<'a> Rk4<'a> {
         self.h_s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sub_steps_keep_h_at_most_1_ms() {
+        assert_eq!(sub_steps(1e-3, MAX_STEP_S), 1);
+        assert_eq!(sub_steps(1.0 / 1000.0, MAX_STEP_S), 1);
+        assert_eq!(sub_steps(1.0 / 500.0, MAX_STEP_S), 2);
+        assert_eq!(sub_steps(2.1e-3, MAX_STEP_S), 3);
+        assert_eq!(sub_steps(1.0 / 160.0, MAX_STEP_S), 7);
+        assert_eq!(sub_steps(1e-4, MAX_STEP_S), 1);
+        assert_eq!(sub_steps(2.1e-3, f64::INFINITY), 1);
+    }
+}
