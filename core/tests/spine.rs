@@ -449,8 +449,14 @@ fn a_constant_seat_acceleration_settles_to_the_added_weight() {
         let end = sim.series.len() - 1;
         let seat = f64::from(sim.series.seat_force_n[end]);
         let l5s1 = f64::from(sim.series.l5s1_force_n[end]);
-        assert!((seat - 55.2 * (G_MS2 + 1.0)).abs() < 1e-3, "{integrator:?} seat {seat}");
-        assert!((l5s1 - 42.42 * (G_MS2 + 1.0)).abs() < 1e-3, "{integrator:?} l5s1 {l5s1}");
+        assert!(
+            (seat - 55.2 * (G_MS2 + 1.0)).abs() < 1e-3,
+            "{integrator:?} seat {seat}"
+        );
+        assert!(
+            (l5s1 - 42.42 * (G_MS2 + 1.0)).abs() < 1e-3,
+            "{integrator:?} l5s1 {l5s1}"
+        );
         let head = f64::from(sim.series.head_neck_z_ms2[end]);
         assert!((head - 1.0).abs() < 1e-5);
     }
