@@ -1,0 +1,147 @@
+// The spinedose HTTP API as the dashboard uses it: Bearer auth, problem+json errors,
+// an XMLHttpRequest upload (for upload progress events) and plain fetch for the rest.
+
+const KEY_STORAGE = "spinedose.api_key";
+const BASE = "/api/v1";
+
+/** The API key for this tab (sessionStorage: gone when the tab closes). */
+export const apiKey = {
+  get: () => sessionStorage.getItem(KEY_STORAGE),
+  set: (key) => sessionStorage.setItem(KEY_STORAGE, key),
+  clear: () => sessionStorage.removeItem(KEY_STORAGE),
+};
+
+/**
+ * A failed request. `problem` is the RFC 9457 problem document when the server sent one
+ * (title, detail, status and, for bad recordings, line / column / field), else a stand-in.
+ */
+export class ApiError extends Error {
+  constructor(status, problem) {
+    super(problem.detail || problem.title || `HTTP ${status}`);
+    this.name = "ApiError";
+    this.status = status;
+    this.problem = problem;
+  }
+}
+
+function authHeaders(extra = {}) {
+  const key = apiKey.get();
+  return key ? { ...extra, Authorization: `Bearer ${key}` } : extra;
+}
+
+async function problemFrom(response) {
+  const type = response.headers.get("content-type") || "";
+  if (type.includes("json")) {
+    try {
+      return await response.json();
+    } catch {
+      /* fall through to the stand-in */
+    }
+  }
+  let text = "";
+  try {
+    text = (await response.text()).trim();
+  } catch {
+    /* no body */
+  }
+  return { title: response.statusText || `HTTP ${response.status}`, status: response.status, detail: text.slice(0, 300) };
+}
+
+async function request(method, path, { json, accept = "application/json", signal } = {}) {
+  const headers = authHeaders({ Accept: accept });
+  let body;
+  if (json !== undefined) {
+    headers["Content-Type"] = "application/json";
+    body = JSON.stringify(json);
+  }
+  let response;
+  try {
+    response = await fetch(path, { method, headers, body, signal });
+  } catch (err) {
+    if (err.name === "AbortError") throw err;
+    throw new ApiError(0, { title: "The server could not be reached", detail: String(err.message || err) });
+  }
+  if (!response.ok) throw new ApiError(response.status, await problemFrom(response));
+  return response;
+}
+
+/** Checks a key by making one authenticated call with it; resolves when the server accepts it. */
+export async function checkKey(key) {
+  const response = await fetch(`${BASE}/assessments?limit=1`, {
+    headers: { Accept: "application/json", Authorization: `Bearer ${key}` },
+  }).catch((err) => {
+    throw new ApiError(0, { title: "The server could not be reached", detail: String(err.message || err) });
+  });
+  if (!response.ok) throw new ApiError(response.status, await problemFrom(response));
+}
+
+/**
+ * Uploads a recording as multipart (`file` + `metadata` JSON) with XMLHttpRequest so that
+ * `onProgress(loaded, total)` sees upload progress. Resolves with the recording summary.
+ */
+export function uploadRecording(file, metadata, onProgress) {
+  return new Promise((resolve, reject) => {
+    const form = new FormData();
+    form.append("metadata", new Blob([JSON.stringify(metadata)], { type: "application/json" }), "metadata.json");
+    form.append("file", file, file.name);
+    const xhr = new XMLHttpRequest();
+    xhr.open("POST", `${BASE}/recordings`);
+    for (const [name, value] of Object.entries(authHeaders({ Accept: "application/json" }))) {
+      xhr.setRequestHeader(name, value);
+    }
+    xhr.upload.addEventListener("progress", (event) => {
+      if (event.lengthComputable) onProgress(event.loaded, event.total);
+    });
+    xhr.addEventListener("load", () => {
+      let parsed = null;
+      try {
+        parsed = JSON.parse(xhr.responseText);
+      } catch {
+        /* not JSON */
+      }
+      if (xhr.status >= 200 && xhr.status < 300 && parsed) {
+        resolve(parsed);
+      } else {
+        const problem = parsed && typeof parsed === "object"
+          ? parsed
+          : { title: xhr.statusText || `HTTP ${xhr.status}`, detail: (xhr.responseText || "").slice(0, 300) };
+        reject(new ApiError(xhr.status, problem));
+      }
+    });
+    xhr.addEventListener("error", () =>
+      reject(new ApiError(0, { title: "The upload did not reach the server", detail: "The connection failed." })),
+    );
+    xhr.addEventListener("abort", () =>
+      reject(new ApiError(0, { title: "The upload was cancelled", detail: "" })),
+    );
+    xhr.send(form);
+  });
+}
+
+/** `POST /api/v1/assessments` → the queued assessment (202). */
+export async function createAssessment(body) {
+  return (await request("POST", `${BASE}/assessments`, { json: body })).json();
+}
+
+/** `GET /api/v1/assessments/{id}` → status, progress and, when done, the report. */
+export async function getAssessment(id, signal) {
+  return (await request("GET", `${BASE}/assessments/${encodeURIComponent(id)}`, { signal })).json();
+}
+
+/** `GET /api/v1/assessments?limit=&cursor=` → `{ items, next_cursor }`. */
+export async function listAssessments({ limit = 10, cursor } = {}) {
+  const query = new URLSearchParams({ limit: String(limit) });
+  if (cursor) query.set("cursor", cursor);
+  return (await request("GET", `${BASE}/assessments?${query}`)).json();
+}
+
+/** `GET /api/v1/recordings/{id}` → the recording summary (labels, rate, duration). */
+export async function getRecording(id) {
+  return (await request("GET", `${BASE}/recordings/${encodeURIComponent(id)}`)).json();
+}
+
+/** The SVG text of one server-rendered plot (needs the Bearer header, hence not an <img src>). */
+export async function fetchPlot(id, name, signal) {
+  const path = `${BASE}/assessments/${encodeURIComponent(id)}/plots/${encodeURIComponent(name)}.svg`;
+  return (await request("GET", path, { accept: "image/svg+xml", signal })).text();
+}

@@ -1,0 +1,104 @@
+// Recent assessments, newest first, with cursor paging (a stack of cursors for "Newer").
+
+import { listAssessments } from "../api.js";
+import { $, h, showProblem } from "../dom.js";
+import { dateTime, explainProblem, num, riskClass, statusLabel } from "../format.js";
+
+const PAGE_SIZE = 10;
+
+/** The list item's fields, wherever the server puts them (flat, under `labels`, `recording` or `summary`). */
+export function listRow(item) {
+  const nested = { ...(item.recording || {}), ...(item.labels || {}), ...(item.summary || {}) };
+  const pick = (name) => item[name] ?? nested[name];
+  const report = item.report || {};
+  return {
+    id: item.id ?? item.assessment_id,
+    status: item.status,
+    operator: pick("operator_id"),
+    vehicle: pick("vehicle_id"),
+    date: pick("measured_at") ?? item.created_at,
+    sEd: pick("s_ed_mpa") ?? report.iso2631_5?.s_ed_mpa,
+    sEdRisk: pick("s_ed_risk") ?? report.iso2631_5?.s_ed_risk,
+    a8: pick("a8_ms2") ?? report.iso2631_1?.a8_ms2,
+    a8Class: pick("eu_a8") ?? pick("a8_class") ?? report.iso2631_1?.eu_2002_44?.a8,
+  };
+}
+
+function classBadge(value, code) {
+  if (value === undefined || value === null) return "—";
+  if (!code) return num(value);
+  const risk = riskClass(code);
+  return h("span", { class: `badge tone-${risk.tone}`, title: risk.label }, num(value), h("span", { class: "visually-hidden" }, ` (${risk.short})`));
+}
+
+export function setupList({ onUnauthorized }) {
+  const tbody = $("#list-table tbody");
+  const empty = $("#list-empty");
+  const problemBox = $("#list-problem");
+  const newer = $("#list-newer");
+  const older = $("#list-older");
+  const pageLabel = $("#list-page");
+  // cursors[i] is the cursor of page i (undefined for the first page).
+  let cursors = [undefined];
+  let page = 0;
+  let next = null;
+
+  async function load() {
+    showProblem(problemBox, null);
+    tbody.setAttribute("aria-busy", "true");
+    try {
+      const result = await listAssessments({ limit: PAGE_SIZE, cursor: cursors[page] });
+      const items = Array.isArray(result) ? result : result.items || result.data || [];
+      next = Array.isArray(result) ? null : result.next_cursor ?? result.next ?? null;
+      tbody.replaceChildren(
+        ...items.map((item) => {
+          const row = listRow(item);
+          return h(
+            "tr",
+            { dataset: { id: row.id } },
+            h("td", {}, h("a", { href: `#/assessments/${encodeURIComponent(row.id)}` }, dateTime(row.date))),
+            h("td", {}, row.operator ?? "—"),
+            h("td", {}, row.vehicle ?? "—"),
+            h("td", { class: "num" }, classBadge(row.sEd, row.sEdRisk)),
+            h("td", { class: "num" }, classBadge(row.a8, row.a8Class)),
+            h("td", {}, h("span", { class: `status status-${row.status}` }, statusLabel(row.status))),
+          );
+        }),
+      );
+      empty.hidden = items.length > 0 || page > 0;
+      newer.disabled = page === 0;
+      older.disabled = !next;
+      pageLabel.textContent = `Page ${page + 1}`;
+    } catch (err) {
+      if (err.status === 401) {
+        onUnauthorized();
+        return;
+      }
+      showProblem(problemBox, explainProblem(err));
+    } finally {
+      tbody.removeAttribute("aria-busy");
+    }
+  }
+
+  newer.addEventListener("click", () => {
+    if (page === 0) return;
+    page -= 1;
+    load();
+  });
+  older.addEventListener("click", () => {
+    if (!next) return;
+    page += 1;
+    cursors = cursors.slice(0, page);
+    cursors[page] = next;
+    load();
+  });
+
+  return {
+    /** Reloads from the first page (the newest assessments). */
+    show() {
+      cursors = [undefined];
+      page = 0;
+      return load();
+    },
+  };
+}

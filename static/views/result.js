@@ -1,0 +1,316 @@
+// One assessment: headline cards coloured by class, the server's SVG plots, per-axis tables.
+
+import { fetchPlot, getAssessment, getRecording } from "../api.js";
+import { $, h, showProblem } from "../dom.js";
+import { dateTime, explainProblem, int, num, progressFraction, riskClass, statusLabel } from "../format.js";
+import { followAssessment } from "./follow.js";
+import { insertSvg } from "./svg.js";
+
+export const PLOTS = [
+  { name: "seat_acceleration", caption: "Seat acceleration" },
+  { name: "l5s1_force", caption: "L5/S1 compressive force (spine model)" },
+  { name: "seat_force", caption: "Seat contact force (spine model)" },
+  { name: "r_by_year", caption: "Risk factor R by year of exposure (ISO 2631-5)" },
+  { name: "irf_curve", caption: "Injury risk factor (Ayari)" },
+];
+
+const AXES = [
+  ["x", "fore-aft"],
+  ["y", "lateral"],
+  ["z", "vertical"],
+];
+
+/** The report inside an assessment response (or the response itself when it is the report). */
+export function reportOf(assessment) {
+  if (assessment && assessment.report) return assessment.report;
+  if (assessment && (assessment.iso2631_1 !== undefined || assessment.input)) return assessment;
+  return null;
+}
+
+/** The headline figures: what a card shows, where it comes from in the report, and its class. */
+export function headline(report) {
+  const iso1 = report.iso2631_1;
+  const iso5 = report.iso2631_5;
+  const spine = report.spine;
+  const irf = report.irf;
+  return [
+    {
+      key: "s_ed",
+      title: ["Daily compressive dose ", h("i", {}, "S"), h("sub", {}, "ed")],
+      value: iso5?.s_ed_mpa,
+      unit: "MPa",
+      class: iso5 ? iso5.s_ed_risk : null,
+      note: "ISO 2631-5:2004 Annex B",
+    },
+    {
+      key: "r",
+      title: "Risk factor R",
+      value: iso5?.r,
+      unit: "",
+      class: iso5 ? iso5.r_risk : null,
+      note: "at the end of the exposure years",
+    },
+    {
+      key: "a8",
+      title: "Daily exposure A(8)",
+      value: iso1?.a8_ms2,
+      unit: "m/s²",
+      class: iso1?.eu_2002_44?.a8 ?? null,
+      note: iso1 ? `dominant axis ${iso1.a8_axis}; EU 2002/44/EC` : "",
+    },
+    {
+      key: "vdv",
+      title: "Daily VDV",
+      value: iso1?.vdv_daily_ms175,
+      unit: "m/s¹·⁷⁵",
+      class: iso1?.eu_2002_44?.vdv ?? null,
+      note: iso1 ? `dominant axis ${iso1.vdv_axis}; EU 2002/44/EC` : "",
+    },
+    {
+      key: "l5s1_max",
+      title: "Max L5/S1 force",
+      value: spine?.l5s1_force_n?.max,
+      unit: "N",
+      class: undefined,
+      note: spine ? `static ${num(spine.l5s1_force_n.static)} N, at t = ${num(spine.l5s1_force_n.t_max_s)} s` : "",
+    },
+    {
+      key: "irf_max",
+      title: "Max injury risk factor",
+      value: irf?.model?.max_percent,
+      unit: "%",
+      class: undefined,
+      note: irf ? `${int(irf.model.peaks_above_30)} peaks above 30 %; ultimate strength ${num(irf.sigma_u_mpa)} MPa` : "",
+    },
+  ];
+}
+
+function card(item) {
+  const risk = item.class === undefined ? null : riskClass(item.class);
+  const available = typeof item.value === "number";
+  return h(
+    "li",
+    { class: `card stat tone-${risk ? risk.tone : "neutral"}`, dataset: { card: item.key, value: available ? String(item.value) : "" } },
+    h("h3", { class: "stat-title" }, item.title),
+    h(
+      "p",
+      { class: "stat-value" },
+      h("span", { class: "figure" }, available ? num(item.value) : "—"),
+      item.unit && available ? h("span", { class: "unit" }, ` ${item.unit}`) : null,
+    ),
+    risk ? h("p", { class: "stat-class", dataset: { class: item.class ?? "" } }, risk.label) : null,
+    available ? null : h("p", { class: "stat-class" }, "Not computed for this recording"),
+    item.note && available ? h("p", { class: "stat-note" }, item.note) : null,
+  );
+}
+
+function axisTable(table, caption, rows, axes) {
+  table.replaceChildren(
+    h("caption", { class: "visually-hidden" }, caption),
+    h("thead", {}, h("tr", {}, h("th", { scope: "col" }, "Quantity"), AXES.map(([axis, label]) => h("th", { scope: "col", class: "num" }, axis, h("span", { class: "axis-desc" }, ` (${label})`))))),
+    h(
+      "tbody",
+      {},
+      rows.map(([label, unit, field, format]) =>
+        h(
+          "tr",
+          {},
+          h("th", { scope: "row" }, label, unit ? h("span", { class: "unit-line" }, unit) : null),
+          AXES.map(([axis]) => {
+            const value = axes?.[axis]?.[field];
+            return h("td", { class: "num", dataset: { axis, field } }, format(value));
+          }),
+        ),
+      ),
+    ),
+  );
+}
+
+const text = (value) => (value === null || value === undefined ? "—" : String(value));
+
+function renderTables(report) {
+  const iso1 = report.iso2631_1;
+  const iso5 = report.iso2631_5;
+  const iso1Table = $("#iso1-table");
+  const iso5Table = $("#iso5-table");
+  if (iso1) {
+    axisTable(iso1Table, "ISO 2631-1 per axis", [
+      ["Weighting", "", "weighting", text],
+      ["Multiplying factor k", "health", "k", num],
+      [["Weighted r.m.s. ", h("i", {}, "a"), h("sub", {}, "w")], "m/s², without k", "a_w_ms2", num],
+      ["Crest factor", "", "crest_factor", num],
+      ["MTVV", "m/s²", "mtvv_ms2", num],
+      ["VDV", "m/s¹·⁷⁵, without k", "vdv_ms175", num],
+      ["A(8)", "m/s², with k", "a8_ms2", num],
+      ["Daily VDV", "m/s¹·⁷⁵, with k", "vdv_daily_ms175", num],
+    ], iso1.axes);
+    $("#iso1-summary").textContent =
+      `Vector sum ${num(iso1.vector_sum_ms2)} m/s² · HSE exposure points ${num(iso1.hse_points)}`;
+  } else {
+    iso1Table.replaceChildren(h("caption", {}, "Not computed for this recording (see the warnings)."));
+    $("#iso1-summary").textContent = "";
+  }
+  if (iso5) {
+    axisTable(iso5Table, "ISO 2631-5 per axis", [
+      ["Peaks counted", "", "peaks", int],
+      [["Acceleration dose ", h("i", {}, "D"), h("sub", {}, "k")], "m/s²", "dose_ms2", num],
+      [["Daily dose ", h("i", {}, "D"), h("sub", {}, "kd")], "m/s²", "daily_dose_ms2", num],
+    ], iso5.axes);
+  } else {
+    iso5Table.replaceChildren(h("caption", {}, "Not computed for this recording (see the warnings)."));
+  }
+}
+
+function fact(label, value) {
+  return [h("dt", {}, label), h("dd", {}, value)];
+}
+
+function renderInputs(report) {
+  const input = report.input || {};
+  const exposure = report.exposure || {};
+  const offsets = input.offsets_removed_ms2;
+  const spine = report.spine;
+  $("#inputs").replaceChildren(
+    ...fact("Sample rate", `${num(input.sample_rate_hz)} Hz`),
+    ...fact("Samples", int(input.samples)),
+    ...fact("Duration", `${num(input.duration_s)} s`),
+    ...fact("Offsets removed", offsets ? `x ${num(offsets.x)}, y ${num(offsets.y)}, z ${num(offsets.z)} m/s²` : "—"),
+    ...fact("Gravity removal", `${text(input.gravity_removal)}${input.gravity_detected ? ` (gravity found on ${input.gravity_detected})` : ""}`),
+    ...fact("Daily exposure", `${num(exposure.daily_exposure_h)} h`),
+    ...fact("Days per year", num(exposure.days_per_year)),
+    ...fact("Age at start", `${num(exposure.age_start_years)} years`),
+    ...fact("Years of exposure", num(exposure.exposure_years)),
+    ...fact("Age", `${num(exposure.age_years)} years`),
+    ...fact("Body mass", `${num(exposure.body_mass_kg)} kg`),
+    ...(report.software ? fact("Software", text(report.software)) : []),
+    ...(spine
+      ? fact("Spine model", `${text(spine.model)}; ${text(spine.integrator)}, step ${num(spine.step_s)} s; natural frequencies ${(spine.natural_frequencies_hz || []).map((f) => num(f)).join(", ")} Hz`)
+      : []),
+  );
+}
+
+function renderWarnings(report) {
+  const list = $("#warnings");
+  const warnings = report.input?.warnings || [];
+  list.replaceChildren(...warnings.map((w) => h("li", { class: "notice warn", dataset: { code: w.code } }, w.message || w.code)));
+  list.hidden = warnings.length === 0;
+}
+
+async function renderPlots(id, signal, onUnauthorized) {
+  const container = $("#plots");
+  container.replaceChildren();
+  await Promise.all(
+    PLOTS.map(async (plot) => {
+      const body = h("div", { class: "plot-body", "aria-busy": "true" }, h("p", { class: "hint" }, "Loading…"));
+      const figure = h("figure", { class: "card plot", dataset: { plot: plot.name } }, body, h("figcaption", {}, plot.caption));
+      container.append(figure);
+      try {
+        const svg = await fetchPlot(id, plot.name, signal);
+        insertSvg(body, svg, plot.caption);
+      } catch (err) {
+        if (err.name === "AbortError") return;
+        if (err.status === 401) onUnauthorized();
+        const explained = explainProblem(err);
+        body.replaceChildren(h("p", { class: "hint" }, `No plot: ${explained.lines[0] || explained.title}`));
+      } finally {
+        body.removeAttribute("aria-busy");
+      }
+    }),
+  );
+}
+
+async function renderMeta(assessment) {
+  const meta = $("#result-meta");
+  const labels = { ...(assessment.labels || {}), ...(assessment.recording || {}) };
+  let { operator_id: operator, vehicle_id: vehicle, measured_at: measured } = { ...labels, ...assessment };
+  if (!operator && !vehicle && assessment.recording_id) {
+    try {
+      const recording = await getRecording(assessment.recording_id);
+      const recLabels = { ...(recording.labels || {}), ...recording };
+      operator = recLabels.operator_id;
+      vehicle = recLabels.vehicle_id;
+      measured = measured || recLabels.measured_at;
+    } catch {
+      /* labels are a nicety */
+    }
+  }
+  const parts = [
+    operator ? `Operator ${operator}` : null,
+    vehicle ? `vehicle ${vehicle}` : null,
+    measured ? `measured ${dateTime(measured)}` : null,
+    assessment.created_at ? `assessed ${dateTime(assessment.created_at)}` : null,
+  ].filter(Boolean);
+  meta.textContent = parts.join(" · ");
+}
+
+let controller = null;
+let rawUrl = null;
+
+/** Shows assessment `id`, following its job first when it is not finished yet. */
+export async function showResult(id, { onUnauthorized }) {
+  controller?.abort();
+  controller = new AbortController();
+  const { signal } = controller;
+  const pending = $("#result-pending");
+  const statusLine = $("#result-status");
+  const bar = $("#result-progress");
+  const problemBox = $("#result-problem");
+  const body = $("#result-body");
+  $("#result-title").textContent = "Assessment";
+  $("#result-meta").textContent = "";
+  body.hidden = true;
+  showProblem(problemBox, null);
+  pending.hidden = false;
+  statusLine.textContent = "Loading…";
+
+  let assessment;
+  try {
+    assessment = await followAssessment(id, (update) => {
+      statusLine.textContent = `Status: ${statusLabel(update.status)}`;
+      const fraction = progressFraction(update.progress);
+      if (fraction === null) bar.removeAttribute("value");
+      else bar.value = fraction;
+    }, signal);
+  } catch (err) {
+    if (err.name === "AbortError") return;
+    if (err.status === 401) {
+      onUnauthorized();
+      return;
+    }
+    pending.hidden = true;
+    showProblem(problemBox, explainProblem(err));
+    return;
+  }
+  pending.hidden = true;
+  renderMeta(assessment);
+  if (assessment.status === "failed") {
+    $("#result-title").textContent = "Assessment failed";
+    showProblem(problemBox, explainProblem({ problem: assessment.problem || assessment.error || { title: "The assessment failed" } }));
+    return;
+  }
+  const report = reportOf(assessment);
+  if (!report) {
+    showProblem(problemBox, { title: "The server sent no report", lines: ["The assessment is marked done but has no report."] });
+    return;
+  }
+  $("#result-title").textContent = "Assessment result";
+  renderWarnings(report);
+  $("#cards").replaceChildren(...headline(report).map(card));
+  renderTables(report);
+  renderInputs(report);
+  if (rawUrl) URL.revokeObjectURL(rawUrl);
+  rawUrl = URL.createObjectURL(new Blob([JSON.stringify(assessment, null, 2)], { type: "application/json" }));
+  const raw = $("#raw-json");
+  raw.href = rawUrl;
+  raw.download = `assessment-${id}.json`;
+  body.hidden = false;
+  await renderPlots(id, signal, onUnauthorized);
+  document.body.dataset.resultReady = id;
+}
+
+/** Stops following a job when the reader leaves the page. */
+export function leaveResult() {
+  controller?.abort();
+  controller = null;
+  delete document.body.dataset.resultReady;
+}

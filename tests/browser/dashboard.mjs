@@ -1,0 +1,239 @@
+// Real-browser test of the dashboard: Debian's headless Chromium driven by playwright-core.
+//
+//   node tests/browser/dashboard.mjs BASE_URL API_KEY EXAMPLE_FILE [ARTIFACT_DIR]
+//
+// Signs in (a wrong key first, which must be refused in words), uploads EXAMPLE_FILE, waits for the
+// result, checks that every headline card shows the figure and class of the API's own report, that the
+// per-axis tables match it, that the five server plots are inline SVG with content, that a broken file
+// gets a readable problem, and that the list shows the assessment. Screenshots (desktop and 390 px
+// phone width) go to ARTIFACT_DIR (default tests/artifacts/). Exit code 0 only when everything held.
+
+import { mkdir, mkdtemp, rm, writeFile } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const [baseUrl, apiKey, examplePath, artifactArg] = process.argv.slice(2);
+if (!baseUrl || !apiKey || !examplePath) {
+  console.error("usage: node dashboard.mjs BASE_URL API_KEY EXAMPLE_FILE [ARTIFACT_DIR]");
+  process.exit(2);
+}
+const artifacts = path.resolve(artifactArg || path.join(here, "..", "artifacts"));
+const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
+const RESULT_TIMEOUT_MS = 180_000;
+
+// The flags this machine needs (.library/env/machines/rust.md): no sandbox as root, and no
+// background networking, which the closed network refuses many times a second.
+const CHROMIUM_ARGS = [
+  "--headless",
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+];
+
+let failures = 0;
+function check(condition, message) {
+  if (condition) {
+    console.log(`ok   ${message}`);
+  } else {
+    failures += 1;
+    console.error(`FAIL ${message}`);
+  }
+}
+
+/** The displayed text agrees with `expected` to the three significant figures the page shows. */
+function sameToThreeFigures(shown, expected) {
+  const value = Number(shown.replace(/[\u2212]/g, "-"));
+  if (!Number.isFinite(value)) return false;
+  if (expected === 0) return value === 0;
+  const halfUlp = 0.5 * 10 ** (Math.floor(Math.log10(Math.abs(expected))) - 2);
+  return Math.abs(value - expected) <= halfUlp * (1 + 1e-9);
+}
+
+async function api(pathname) {
+  const response = await fetch(new URL(pathname, baseUrl), { headers: { Authorization: `Bearer ${apiKey}` } });
+  if (!response.ok) throw new Error(`GET ${pathname}: HTTP ${response.status} ${await response.text()}`);
+  return response;
+}
+
+// Where each card's figure and class live in the report (DESIGN.md's contract), read independently
+// of the page's own code.
+const CARDS = {
+  s_ed: { value: (r) => r.iso2631_5?.s_ed_mpa, class: (r) => r.iso2631_5?.s_ed_risk },
+  r: { value: (r) => r.iso2631_5?.r, class: (r) => r.iso2631_5?.r_risk },
+  a8: { value: (r) => r.iso2631_1?.a8_ms2, class: (r) => r.iso2631_1?.eu_2002_44?.a8 },
+  vdv: { value: (r) => r.iso2631_1?.vdv_daily_ms175, class: (r) => r.iso2631_1?.eu_2002_44?.vdv },
+  l5s1_max: { value: (r) => r.spine?.l5s1_force_n?.max },
+  irf_max: { value: (r) => r.irf?.model?.max_percent },
+};
+const PLOTS = ["seat_acceleration", "l5s1_force", "seat_force", "r_by_year", "irf_curve"];
+
+async function main() {
+  await mkdir(artifacts, { recursive: true });
+  // playwright-core starts Chromium with a new empty profile of its own (the --user-data-dir rust.md asks for).
+  const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
+  const pageErrors = [];
+  const outsideRequests = [];
+  try {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+    const page = await context.newPage();
+    page.on("pageerror", (err) => pageErrors.push(String(err)));
+    page.on("console", (msg) => {
+      if (msg.type() === "error") console.log(`     (browser console error: ${msg.text()})`);
+    });
+    const origin = new URL(baseUrl).origin;
+    page.on("request", (req) => {
+      const url = req.url();
+      if (!url.startsWith(origin) && !url.startsWith("blob:") && !url.startsWith("data:")) outsideRequests.push(url);
+    });
+
+    // 1. Sign in: a wrong key is refused with a message, the right one is accepted.
+    await page.goto(baseUrl, { waitUntil: "load" });
+    await page.locator("#view-signin").waitFor({ state: "visible" });
+    check(true, "the sign-in form is shown to a visitor without a key");
+    await page.getByLabel("API key").fill("sd_wrong_key_for_the_test");
+    await page.getByRole("button", { name: "Sign in" }).click();
+    const refusal = page.locator("#signin-error");
+    await page.waitForFunction(() => document.querySelector("#signin-error")?.textContent.trim().length > 0);
+    check(/not accepted/i.test(await refusal.textContent()), `a wrong key is refused in words: "${(await refusal.textContent()).trim()}"`);
+    await page.getByLabel("API key").fill(apiKey);
+    await page.keyboard.press("Enter");
+    await page.locator("#view-new").waitFor({ state: "visible" });
+    check(true, "the right key (submitted with Enter) opens the new-assessment form");
+    check(
+      (await page.evaluate(() => sessionStorage.getItem("spinedose.api_key"))) === apiKey,
+      "the key is kept in sessionStorage",
+    );
+
+    // 2. A broken recording gets a problem in words.
+    const scratch = await mkdtemp(path.join(tmpdir(), "spinedose-bad-"));
+    const badFile = path.join(scratch, "broken.csv");
+    await writeFile(badFile, "time_s,ax_m_s2,ay_m_s2,az_m_s2\n0.000,0.1,0.2,0.3\n0.001,0.1,abc,0.3\n0.002,0.1,0.2,0.3\n");
+    await page.getByLabel("Seat acceleration file").setInputFiles(badFile);
+    await page.getByRole("button", { name: "Upload and assess" }).click();
+    const problem = page.locator("#job-problem");
+    await problem.waitFor({ state: "visible", timeout: 30_000 });
+    const problemText = (await problem.innerText()).trim();
+    check(problemText.length > 10, `a broken file is explained: "${problemText.replace(/\s+/g, " ")}"`);
+    await rm(scratch, { recursive: true, force: true });
+
+    // 3. The example recording: upload, follow the job, land on the result.
+    await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
+    await page.getByLabel("Operator").fill("op-browser-test");
+    await page.getByLabel("Vehicle").fill("wheel-loader-7");
+    await page.getByRole("button", { name: "Upload and assess" }).click();
+    await page.waitForFunction(() => document.body.dataset.resultReady, null, { timeout: RESULT_TIMEOUT_MS });
+    const id = await page.evaluate(() => document.body.dataset.resultReady);
+    check(Boolean(id) && page.url().includes(`#/assessments/${encodeURIComponent(id)}`), `the result page opened for assessment ${id}`);
+    check((await page.locator("#upload-progress").evaluate((el) => el.value)) === 1, "the upload progress bar reached 100 %");
+
+    // 4. The cards show the API's report.
+    const assessment = await (await api(`/api/v1/assessments/${encodeURIComponent(id)}`)).json();
+    check(assessment.status === "done", `the API reports the assessment done (status ${assessment.status})`);
+    const report = assessment.report;
+    check(report && typeof report === "object", "the API's assessment carries a report");
+    for (const [key, source] of Object.entries(CARDS)) {
+      const card = page.locator(`#cards [data-card="${key}"]`);
+      check((await card.count()) === 1, `card ${key} is present`);
+      const expected = source.value(report);
+      const dataValue = await card.getAttribute("data-value");
+      const shown = (await card.locator(".figure").textContent()).trim();
+      if (typeof expected === "number") {
+        check(Number(dataValue) === expected, `card ${key} holds the report's value ${expected} (page: ${dataValue})`);
+        check(sameToThreeFigures(shown, expected), `card ${key} shows ${shown} for ${expected}`);
+      } else {
+        check(dataValue === "" && shown === "—", `card ${key} shows "—" for a section the report leaves null`);
+      }
+      if (source.class) {
+        const expectedClass = source.class(report);
+        if (expectedClass) {
+          const shownClass = await card.locator(".stat-class").getAttribute("data-class");
+          check(shownClass === expectedClass, `card ${key} carries the report's class ${expectedClass} (page: ${shownClass})`);
+          const tone = { low: "ok", below_action: "ok", moderate: "warn", above_action: "warn", high: "bad", above_limit: "bad" }[expectedClass];
+          check((await card.getAttribute("class")).includes(`tone-${tone}`), `card ${key} is coloured ${tone} for ${expectedClass}`);
+        }
+      }
+    }
+
+    // 5. The per-axis tables agree with the report.
+    for (const axis of ["x", "y", "z"]) {
+      const aw = report.iso2631_1?.axes?.[axis]?.a_w_ms2;
+      if (typeof aw === "number") {
+        const cell = (await page.locator(`#iso1-table td[data-axis="${axis}"][data-field="a_w_ms2"]`).textContent()).trim();
+        check(sameToThreeFigures(cell, aw), `ISO 2631-1 table: a_w ${axis} shows ${cell} for ${aw}`);
+      }
+      const peaks = report.iso2631_5?.axes?.[axis]?.peaks;
+      if (typeof peaks === "number") {
+        const cell = (await page.locator(`#iso5-table td[data-axis="${axis}"][data-field="peaks"]`).textContent()).trim();
+        check(Number(cell.replace(/,/g, "")) === peaks, `ISO 2631-5 table: peaks ${axis} shows ${cell} for ${peaks}`);
+      }
+    }
+
+    // 6. The plots are the server's SVGs, inline, with content.
+    for (const name of PLOTS) {
+      const info = await page.locator(`#plots [data-plot="${name}"]`).evaluate((figure) => {
+        const svg = figure.querySelector("svg");
+        if (!svg) return { present: false, text: figure.textContent.trim() };
+        const box = svg.getBoundingClientRect();
+        return {
+          present: true,
+          shapes: svg.querySelectorAll("path, polyline, polygon, line, rect, circle").length,
+          texts: svg.querySelectorAll("text").length,
+          width: box.width,
+          height: box.height,
+        };
+      });
+      const served = await (await api(`/api/v1/assessments/${encodeURIComponent(id)}/plots/${name}.svg`)).text();
+      const servedShapes = (served.match(/<(path|polyline|polygon|line|rect|circle)\b/g) || []).length;
+      check(info.present, `plot ${name} is an inline <svg>${info.present ? "" : ` (page says: ${info.text})`}`);
+      if (info.present) {
+        check(info.shapes > 0 && info.shapes === servedShapes, `plot ${name} has the server's ${servedShapes} shapes (page: ${info.shapes})`);
+        check(info.width > 100 && info.height > 50, `plot ${name} is laid out at ${Math.round(info.width)}×${Math.round(info.height)} px`);
+      }
+    }
+
+    // 7. The raw JSON link carries the same report.
+    const rawHref = await page.locator("#raw-json").getAttribute("href");
+    const raw = await page.evaluate(async (href) => (await fetch(href)).json(), rawHref);
+    check(JSON.stringify(raw.report) === JSON.stringify(report), "the raw JSON link holds the API's report");
+
+    await page.screenshot({ path: path.join(artifacts, "dashboard-result-desktop.png"), fullPage: true });
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.waitForTimeout(200);
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+    check(overflow <= 0, `at 390 px the page does not scroll sideways (overflow ${overflow} px)`);
+    await page.screenshot({ path: path.join(artifacts, "dashboard-result-phone.png"), fullPage: true });
+
+    // 8. The list shows the assessment with its labels.
+    await page.setViewportSize({ width: 1280, height: 900 });
+    await page.getByRole("link", { name: "Recent" }).click();
+    const row = page.locator(`#list-table tbody tr[data-id="${id}"]`);
+    await row.waitFor({ state: "visible", timeout: 10_000 });
+    const rowText = await row.innerText();
+    check(rowText.includes("op-browser-test") && rowText.includes("wheel-loader-7"), `the list shows the assessment with operator and vehicle: "${rowText.replace(/\s+/g, " ")}"`);
+    await page.screenshot({ path: path.join(artifacts, "dashboard-list-desktop.png"), fullPage: true });
+
+    check(pageErrors.length === 0, `no script errors in the page${pageErrors.length ? `: ${pageErrors.join(" | ")}` : ""}`);
+    check(outsideRequests.length === 0, `nothing fetched from outside the server${outsideRequests.length ? `: ${outsideRequests.join(", ")}` : ""}`);
+    await context.close();
+  } finally {
+    await browser.close();
+  }
+}
+
+main().then(
+  () => {
+    console.log(failures === 0 ? "dashboard: all checks passed" : `dashboard: ${failures} check(s) failed`);
+    process.exit(failures === 0 ? 0 : 1);
+  },
+  (err) => {
+    console.error(`dashboard: stopped: ${err.stack || err}`);
+    process.exit(1);
+  },
+);
