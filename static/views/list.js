@@ -56,12 +56,12 @@ export function setupList({ onUnauthorized }) {
           return h(
             "tr",
             { dataset: { id: row.id } },
-            h("td", {}, h("a", { href: `#/assessments/${encodeURIComponent(row.id)}` }, dateTime(row.date))),
-            h("td", {}, row.operator ?? "—"),
-            h("td", {}, row.vehicle ?? "—"),
-            h("td", { class: "num" }, classBadge(row.sEd, row.sEdRisk)),
-            h("td", { class: "num" }, classBadge(row.a8, row.a8Class)),
-            h("td", {}, h("span", { class: `status status-${row.status}` }, statusLabel(row.status))),
+            h("td", { dataset: { label: "Date" } }, h("a", { href: `#/assessments/${encodeURIComponent(row.id)}` }, dateTime(row.date))),
+            h("td", { dataset: { label: "Operator" } }, row.operator ?? "—"),
+            h("td", { dataset: { label: "Vehicle" } }, row.vehicle ?? "—"),
+            h("td", { class: "num", dataset: { label: "S_ed (MPa)" } }, classBadge(row.sEd, row.sEdRisk)),
+            h("td", { class: "num", dataset: { label: "A(8) (m/s²)" } }, classBadge(row.a8, row.a8Class)),
+            h("td", { dataset: { label: "Status" } }, h("span", { class: `status status-${row.status}` }, statusLabel(row.status))),
           );
         }),
       );

@@ -8,8 +8,7 @@
 // gets a readable problem, and that the list shows the assessment. Screenshots (desktop and 390 px
 // phone width) go to ARTIFACT_DIR (default tests/artifacts/). Exit code 0 only when everything held.
 
-import { mkdir, mkdtemp, rm, writeFile } from "node:fs/promises";
-import { tmpdir } from "node:os";
+import { mkdir } from "node:fs/promises";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
@@ -111,17 +110,22 @@ async function main() {
       "the key is kept in sessionStorage",
     );
 
-    // 2. A broken recording gets a problem in words.
-    const scratch = await mkdtemp(path.join(tmpdir(), "spinedose-bad-"));
-    const badFile = path.join(scratch, "broken.csv");
-    await writeFile(badFile, "time_s,ax_m_s2,ay_m_s2,az_m_s2\n0.000,0.1,0.2,0.3\n0.001,0.1,abc,0.3\n0.002,0.1,0.2,0.3\n");
-    await page.getByLabel("Seat acceleration file").setInputFiles(badFile);
+    // 2. A broken recording, dropped on the drop zone, gets a problem in words.
+    const broken = "time_s,ax_m_s2,ay_m_s2,az_m_s2\n0.000,0.1,0.2,0.3\n0.001,0.1,abc,0.3\n0.002,0.1,0.2,0.3\n";
+    const dataTransfer = await page.evaluateHandle((text) => {
+      const transfer = new DataTransfer();
+      transfer.items.add(new File([text], "broken.csv", { type: "text/csv" }));
+      return transfer;
+    }, broken);
+    await page.dispatchEvent("#drop-zone", "dragenter", { dataTransfer });
+    await page.dispatchEvent("#drop-zone", "drop", { dataTransfer });
+    const chosen = (await page.locator("#file-chosen").textContent()).trim();
+    check(chosen.includes("broken.csv"), `a dropped file is taken: "${chosen}"`);
     await page.getByRole("button", { name: "Upload and assess" }).click();
     const problem = page.locator("#job-problem");
     await problem.waitFor({ state: "visible", timeout: 30_000 });
     const problemText = (await problem.innerText()).trim();
     check(problemText.length > 10, `a broken file is explained: "${problemText.replace(/\s+/g, " ")}"`);
-    await rm(scratch, { recursive: true, force: true });
 
     // 3. The example recording: upload, follow the job, land on the result.
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
