@@ -67,7 +67,7 @@ async function request(method, path, { json, accept = "application/json", signal
 
 /** Checks a key by making one authenticated call with it; resolves when the server accepts it. */
 export async function checkKey(key) {
-  const response = await fetch(`${BASE}/assessments?limit=1`, {
+  const response = await fetch(`${BASE}/recordings?limit=1`, {
     headers: { Accept: "application/json", Authorization: `Bearer ${key}` },
   }).catch((err) => {
     throw new ApiError(0, { title: "The server could not be reached", detail: String(err.message || err) });

@@ -3,10 +3,10 @@
 
 import { apiKey } from "./api.js";
 import { $ } from "./dom.js";
-import { setupList } from "./views/list.js";
-import { setupNewAssessment } from "./views/new.js";
-import { leaveResult, showResult } from "./views/result.js";
-import { setupSignIn, signInMessage } from "./views/signin.js";
+import { setupList } from "./list.js";
+import { setupNewAssessment } from "./new-assessment.js";
+import { leaveResult, showResult } from "./result.js";
+import { setupSignIn, signInMessage } from "./signin.js";
 
 const VIEWS = ["signin", "new", "list", "result"];
 

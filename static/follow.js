@@ -1,7 +1,7 @@
 // Polls `GET /api/v1/assessments/{id}` until the job is done or failed.
 
-import { getAssessment } from "../api.js";
-import { sleep } from "../dom.js";
+import { getAssessment } from "./api.js";
+import { sleep } from "./dom.js";
 
 const FIRST_DELAY_MS = 250;
 const MAX_DELAY_MS = 2000;

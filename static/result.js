@@ -1,8 +1,8 @@
 // One assessment: headline cards coloured by class, the server's SVG plots, per-axis tables.
 
-import { fetchPlot, getAssessment, getRecording } from "../api.js";
-import { $, h, showProblem } from "../dom.js";
-import { dateTime, explainProblem, int, num, progressFraction, riskClass, statusLabel } from "../format.js";
+import { fetchPlot, getRecording } from "./api.js";
+import { $, h, showProblem } from "./dom.js";
+import { dateTime, explainProblem, int, num, progressFraction, riskClass, statusLabel } from "./format.js";
 import { followAssessment } from "./follow.js";
 import { insertSvg } from "./svg.js";
 

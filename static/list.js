@@ -1,8 +1,8 @@
 // Recent assessments, newest first, with cursor paging (a stack of cursors for "Newer").
 
-import { listAssessments } from "../api.js";
-import { $, h, showProblem } from "../dom.js";
-import { dateTime, explainProblem, num, riskClass, statusLabel } from "../format.js";
+import { listAssessments } from "./api.js";
+import { $, h, showProblem } from "./dom.js";
+import { dateTime, explainProblem, num, riskClass, statusLabel } from "./format.js";
 
 const PAGE_SIZE = 10;
 

@@ -1,8 +1,8 @@
 // New assessment: pick or drop a file, set options, upload with progress, then follow the job.
 
-import { createAssessment, uploadRecording } from "../api.js";
-import { $, showProblem } from "../dom.js";
-import { explainProblem, progressFraction, statusLabel } from "../format.js";
+import { createAssessment, uploadRecording } from "./api.js";
+import { $, showProblem } from "./dom.js";
+import { explainProblem, progressFraction, statusLabel } from "./format.js";
 import { followAssessment } from "./follow.js";
 
 const KIB = 1024;

@@ -1,7 +1,7 @@
 // Sign in: check the key against the API before keeping it in sessionStorage.
 
-import { apiKey, checkKey } from "../api.js";
-import { $ } from "../dom.js";
+import { apiKey, checkKey } from "./api.js";
+import { $ } from "./dom.js";
 
 export function setupSignIn(onSignedIn) {
   const form = $("#signin-form");
