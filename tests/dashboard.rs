@@ -3,6 +3,8 @@
 //! playwright-core), which signs in, uploads the example recording, waits for the result and checks
 //! the cards, tables and plots against the API's own report. Screenshots land in `tests/artifacts/`.
 //!
+//! A second test runs the page's formatting helpers under `node --test`.
+//!
 //! Needs `/usr/bin/chromium` (or `$CHROMIUM`) and `tests/browser/node_modules`; `scripts/install-test-deps.sh`
 //! installs both.
 
@@ -147,6 +149,20 @@ fn dashboard_signs_in_uploads_and_shows_the_report_in_chromium() {
         status.success(),
         "the browser test failed ({status}); its checks are printed above, screenshots (if it got that far) are in {}",
         artifacts.display()
+    );
+}
+
+#[test]
+fn dashboard_formatting_helpers_pass_their_node_tests() {
+    let status = Command::new("node")
+        .arg("--test")
+        .arg(repo().join("tests/browser/format.test.mjs"))
+        .stdin(Stdio::null())
+        .status()
+        .expect("`node` runs (the dashboard tests need Node.js on PATH)");
+    assert!(
+        status.success(),
+        "node --test tests/browser/format.test.mjs failed ({status})"
     );
 }
 

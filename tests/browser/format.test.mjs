@@ -1,0 +1,55 @@
+// Unit tests of the dashboard's formatting helpers (static/format.js), run with `node --test`.
+// Expected strings are written out by hand from the rules the page promises (three significant
+// figures, class words, problem+json in words), not produced by the code under test.
+
+import assert from "node:assert/strict";
+import test from "node:test";
+import { explainProblem, num, progressFraction, riskClass } from "../../static/format.js";
+
+test("figures are shown to three significant figures", () => {
+  assert.equal(num(0.123456), "0.123");
+  assert.equal(num(512.33), "512");
+  assert.equal(num(11.33), "11.3");
+  assert.equal(num(0.5645), "0.565");
+  assert.equal(num(1234.5), "1230");
+  assert.equal(num(-0.0421), "-0.0421");
+  assert.equal(num(0), "0");
+  assert.equal(num(null), "—");
+  assert.equal(num(undefined), "—");
+  assert.equal(num(2.5e-7), "2.50e-7");
+});
+
+test("risk classes map to words and a colour tone", () => {
+  assert.deepEqual([riskClass("low").tone, riskClass("moderate").tone, riskClass("high").tone], ["ok", "warn", "bad"]);
+  assert.deepEqual(
+    [riskClass("below_action").tone, riskClass("above_action").tone, riskClass("above_limit").tone],
+    ["ok", "warn", "bad"],
+  );
+  assert.equal(riskClass("above_limit").label, "Above the exposure limit value");
+  assert.equal(riskClass(null).tone, "none");
+  assert.equal(riskClass("new_class").label, "new class");
+});
+
+test("job progress is a fraction whether sent as 0…1 or as a percentage", () => {
+  assert.equal(progressFraction(0.25), 0.25);
+  assert.equal(progressFraction(50), 0.5);
+  assert.equal(progressFraction(100), 1);
+  assert.equal(progressFraction(-3), 0);
+  assert.equal(progressFraction(undefined), null);
+});
+
+test("a bad recording's problem names the line, column and field", () => {
+  const explained = explainProblem({
+    status: 422,
+    problem: { title: "The recording could not be read", detail: "expected a number, found \"abc\"", line: 3, column: 3, field: "ay_m_s2" },
+  });
+  assert.equal(explained.title, "The recording could not be read");
+  assert.deepEqual(explained.lines, ["expected a number, found \"abc\"", "In the file at line 3, column 3, field “ay_m_s2”."]);
+});
+
+test("a refused key and an oversized file are said plainly", () => {
+  assert.equal(explainProblem({ status: 401, problem: { title: "Unauthorized" } }).title, "The API key was not accepted");
+  assert.equal(explainProblem({ status: 413, problem: { title: "Payload Too Large" } }).title, "The file is too large for the server");
+  const unreachable = explainProblem(new Error("Failed to fetch"));
+  assert.equal(unreachable.title, "Failed to fetch");
+});
