@@ -60,12 +60,34 @@ export function progressFraction(progress) {
   return Math.min(1, Math.max(0, fraction));
 }
 
+// Titles for the service's problem types (`/problems/<kind>`): the HTTP reason phrase it sends as
+// `title` ("Unprocessable Entity") says little to a person.
+const PROBLEM_TITLES = {
+  "invalid-recording": "The recording could not be read",
+  validation: "Some values were not accepted",
+  "bad-request": "The request was not understood",
+  "unsupported-media-type": "This kind of file is not supported",
+  "idempotency-key-reused": "This upload clashes with an earlier one",
+  "queue-full": "The server is busy",
+  conflict: "That cannot be done now",
+  internal: "The server failed",
+  "assessment-failed": "The assessment failed",
+};
+
+function problemKind(problem) {
+  const type = typeof problem.type === "string" ? problem.type : "";
+  const match = type.match(/problems\/([\w-]+)\/?$/);
+  return match ? match[1] : null;
+}
+
 /** Human words for what went wrong, from an ApiError (or any Error). Returns `{title, lines[]}`. */
 export function explainProblem(error) {
   const problem = error && error.problem ? error.problem : { title: error ? String(error.message || error) : "Unknown error" };
   const status = error && typeof error.status === "number" ? error.status : problem.status;
   const lines = [];
-  let title = problem.title || "Something went wrong";
+  const kind = problemKind(problem);
+  let title = (kind && PROBLEM_TITLES[kind]) || problem.title || "Something went wrong";
+  if (!PROBLEM_TITLES[kind] && status === 422 && problem.line !== undefined) title = PROBLEM_TITLES["invalid-recording"];
   if (status === 401) {
     title = "The API key was not accepted";
     lines.push("Sign in again with a valid key. Keys are created with `spinedose keys create`.");
@@ -77,11 +99,11 @@ export function explainProblem(error) {
   } else if (status === 413) {
     title = "The file is too large for the server";
     lines.push("Split the recording, or ask the administrator to raise the upload limit.");
-  } else if (status === 429) {
+  } else if (status === 429 || kind === "queue-full") {
     title = "The server is busy";
     lines.push("Too many requests at once: wait a moment and try again.");
   } else if (status >= 500) {
-    if (!problem.title) title = "The server failed";
+    if (!problem.title && !kind) title = "The server failed";
     lines.push("This is not caused by your file. Try again; if it keeps failing, tell the administrator.");
   }
   if (problem.detail) lines.unshift(problem.detail);
@@ -89,7 +111,8 @@ export function explainProblem(error) {
   if (problem.line !== undefined && problem.line !== null) where.push(`line ${problem.line}`);
   if (problem.column !== undefined && problem.column !== null) where.push(`column ${problem.column}`);
   if (problem.field !== undefined && problem.field !== null && problem.field !== "") where.push(`field “${problem.field}”`);
-  if (where.length) lines.push(`In the file at ${where.join(", ")}.`);
+  const inFile = problem.line !== undefined && problem.line !== null;
+  if (where.length) lines.push(inFile ? `In the file at ${where.join(", ")}.` : `About the ${where.join(", ")}.`);
   if (Array.isArray(problem.errors)) {
     for (const item of problem.errors.slice(0, 5)) {
       lines.push(typeof item === "string" ? item : [item.field || item.pointer, item.detail || item.message].filter(Boolean).join(": "));

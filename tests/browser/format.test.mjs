@@ -41,7 +41,15 @@ test("job progress is a fraction whether sent as 0…1 or as a percentage", () =
 test("a bad recording's problem names the line, column and field", () => {
   const explained = explainProblem({
     status: 422,
-    problem: { title: "The recording could not be read", detail: "expected a number, found \"abc\"", line: 3, column: 3, field: "ay_m_s2" },
+    problem: {
+      type: "/problems/invalid-recording",
+      title: "Unprocessable Entity",
+      status: 422,
+      detail: "expected a number, found \"abc\"",
+      line: 3,
+      column: 3,
+      field: "ay_m_s2",
+    },
   });
   assert.equal(explained.title, "The recording could not be read");
   assert.deepEqual(explained.lines, ["expected a number, found \"abc\"", "In the file at line 3, column 3, field “ay_m_s2”."]);
@@ -52,4 +60,13 @@ test("a refused key and an oversized file are said plainly", () => {
   assert.equal(explainProblem({ status: 413, problem: { title: "Payload Too Large" } }).title, "The file is too large for the server");
   const unreachable = explainProblem(new Error("Failed to fetch"));
   assert.equal(unreachable.title, "Failed to fetch");
+});
+
+test("the service's problem types get titles a person understands", () => {
+  const queueFull = explainProblem({ status: 503, problem: { type: "/problems/queue-full", title: "Service Unavailable", detail: "the job queue is full; retry later" } });
+  assert.equal(queueFull.title, "The server is busy");
+  assert.equal(queueFull.lines[0], "the job queue is full; retry later");
+  const validation = explainProblem({ status: 422, problem: { type: "/problems/validation", title: "Unprocessable Entity", detail: "body_mass_kg must be positive", field: "subject.body_mass_kg" } });
+  assert.equal(validation.title, "Some values were not accepted");
+  assert.deepEqual(validation.lines, ["body_mass_kg must be positive", "About the field “subject.body_mass_kg”."]);
 });
