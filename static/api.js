@@ -76,16 +76,22 @@ export async function checkKey(key) {
 }
 
 /**
- * Uploads a recording as multipart (`file` + `metadata` JSON) with XMLHttpRequest so that
- * `onProgress(loaded, total)` sees upload progress. Resolves with the recording summary.
+ * Uploads a recording as multipart (`metadata` JSON with the labels, then `file`) with XMLHttpRequest
+ * so that `onProgress(loaded, total)` sees upload progress. Decoding options (`units`,
+ * `sample_rate_hz`) go in the query string, as the service reads them. Resolves with the summary.
  */
-export function uploadRecording(file, metadata, onProgress) {
+export function uploadRecording(file, { labels = {}, options = {} }, onProgress) {
   return new Promise((resolve, reject) => {
     const form = new FormData();
-    form.append("metadata", new Blob([JSON.stringify(metadata)], { type: "application/json" }), "metadata.json");
+    form.append("metadata", new Blob([JSON.stringify(labels)], { type: "application/json" }), "metadata.json");
     form.append("file", file, file.name);
+    const query = new URLSearchParams();
+    for (const [name, value] of Object.entries(options)) {
+      if (value !== undefined && value !== null && value !== "") query.set(name, String(value));
+    }
+    const search = query.toString();
     const xhr = new XMLHttpRequest();
-    xhr.open("POST", `${BASE}/recordings`);
+    xhr.open("POST", `${BASE}/recordings${search ? `?${search}` : ""}`);
     for (const [name, value] of Object.entries(authHeaders({ Accept: "application/json" }))) {
       xhr.setRequestHeader(name, value);
     }

@@ -41,13 +41,17 @@ function withoutUndefined(object) {
 /** The upload metadata and the assessment body from the form; throws FieldError on a bad field. */
 function readForm(form) {
   const measured = textField(form, "measured_at");
-  const metadata = withoutUndefined({
-    units: textField(form, "units"),
-    sample_rate_hz: numberField(form, "sample_rate_hz"),
-    operator_id: textField(form, "operator_id"),
-    vehicle_id: textField(form, "vehicle_id"),
-    measured_at: measured ? new Date(measured).toISOString() : undefined,
-  });
+  const upload = {
+    options: withoutUndefined({
+      units: textField(form, "units"),
+      sample_rate_hz: numberField(form, "sample_rate_hz"),
+    }),
+    labels: withoutUndefined({
+      operator_id: textField(form, "operator_id"),
+      vehicle_id: textField(form, "vehicle_id"),
+      measured_at: measured ? new Date(measured).toISOString() : undefined,
+    }),
+  };
   const exposureYears = numberField(form, "exposure_years");
   if (exposureYears !== undefined && !Number.isInteger(exposureYears)) {
     throw new FieldError("exposure_years", "must be a whole number of years");
@@ -62,7 +66,7 @@ function readForm(form) {
     age_years: numberField(form, "age_years"),
     body_mass_kg: numberField(form, "body_mass_kg"),
   });
-  return { metadata, exposure, subject };
+  return { upload, exposure, subject };
 }
 
 export function setupNewAssessment({ onDone, onUnauthorized }) {
@@ -157,7 +161,7 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
     setJob(0, "");
     status.textContent = `Uploading ${file.name}…`;
     try {
-      const recording = await uploadRecording(file, parts.metadata, (loaded, total) => {
+      const recording = await uploadRecording(file, parts.upload, (loaded, total) => {
         setUpload(loaded / total, `${Math.round((100 * loaded) / total)} %`);
       });
       setUpload(1, "Done");
