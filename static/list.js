@@ -1,6 +1,6 @@
 // Recent assessments, newest first, with cursor paging (a stack of cursors for "Newer").
 
-import { listAssessments } from "./api.js";
+import { getRecording, listAssessments } from "./api.js";
 import { $, h, showProblem } from "./dom.js";
 import { dateTime, explainProblem, num, riskClass, statusLabel } from "./format.js";
 
@@ -13,6 +13,7 @@ export function listRow(item) {
   const report = item.report || {};
   return {
     id: item.id ?? item.assessment_id,
+    recordingId: item.recording_id ?? item.recording?.id,
     status: item.status,
     operator: pick("operator_id"),
     vehicle: pick("vehicle_id"),
@@ -29,6 +30,25 @@ function classBadge(value, code) {
   if (!code) return num(value);
   const risk = riskClass(code);
   return h("span", { class: `badge tone-${risk.tone}`, title: risk.label }, num(value), h("span", { class: "visually-hidden" }, ` (${risk.short})`));
+}
+
+// Recording labels by recording id, for list items that carry only the recording's id.
+const recordingLabels = new Map();
+
+async function withLabels(row) {
+  if ((row.operator !== undefined && row.operator !== null) || (row.vehicle !== undefined && row.vehicle !== null) || !row.recordingId) {
+    return row;
+  }
+  if (!recordingLabels.has(row.recordingId)) {
+    recordingLabels.set(row.recordingId, getRecording(row.recordingId).catch(() => ({})));
+  }
+  const recording = await recordingLabels.get(row.recordingId);
+  return {
+    ...row,
+    operator: recording.operator_id ?? recording.labels?.operator_id,
+    vehicle: recording.vehicle_id ?? recording.labels?.vehicle_id,
+    date: recording.measured_at ?? recording.labels?.measured_at ?? row.date,
+  };
 }
 
 export function setupList({ onUnauthorized }) {
@@ -50,9 +70,9 @@ export function setupList({ onUnauthorized }) {
       const result = await listAssessments({ limit: PAGE_SIZE, cursor: cursors[page] });
       const items = Array.isArray(result) ? result : result.items || result.data || [];
       next = Array.isArray(result) ? null : result.next_cursor ?? result.next ?? null;
+      const rows = await Promise.all(items.map((item) => withLabels(listRow(item))));
       tbody.replaceChildren(
-        ...items.map((item) => {
-          const row = listRow(item);
+        ...rows.map((row) => {
           return h(
             "tr",
             { dataset: { id: row.id } },
