@@ -194,7 +194,11 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
       }
       status.textContent = "Stopped.";
       showProblem(problemBox, explainProblem(err));
-      problemBox.focus?.();
+      // A refused exposure or subject value names its field (`subject.body_mass_kg`): point at it.
+      const field = String(err.problem?.field ?? "").split(".").pop();
+      const input = field && err.problem?.line === undefined ? form.elements[field] : null;
+      if (input instanceof HTMLElement) input.setAttribute("aria-invalid", "true");
+      problemBox.focus();
     } finally {
       start.disabled = false;
     }
