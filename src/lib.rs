@@ -3,6 +3,8 @@
 //! The async runtime only accepts, stores and serves; every computation (decoding an upload, assessing a
 //! recording) runs on blocking threads.
 
+/// `spinedose analyze FILE`: the whole pipeline on one file, the report on stdout.
+pub mod analyze;
 /// The clap command line: `serve | analyze | openapi | keys`.
 pub mod cli;
 /// Settings of `spinedose serve` (flags and `SPINEDOSE_*` environment variables).
@@ -15,6 +17,8 @@ pub mod jobs;
 pub mod pipeline;
 /// Min/max decimation of model time series for plots and the series endpoint.
 pub mod series;
+/// Writing the model's full-rate time series as CSV (`analyze --series`).
+pub mod series_csv;
 /// Building the application (database, workers, listener) and running it until a shutdown signal.
 pub mod startup;
 /// SQLite persistence: connection, migrations, keys, recordings (chunked), assessments and results.

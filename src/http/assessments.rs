@@ -73,7 +73,7 @@ pub struct AssessmentView {
     #[schema(value_type = Object)]
     pub request: serde_json::Value,
     /// The report when status is done (the same object `spinedose analyze` prints).
-    #[schema(value_type = Option<Object>)]
+    #[schema(value_type = Option<spinedose_core::report::Report>)]
     pub report: Option<serde_json::Value>,
     /// Why the assessment failed.
     pub error: Option<Problem>,

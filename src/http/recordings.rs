@@ -73,7 +73,7 @@ pub struct RecordingSummary {
     pub detected_gravity_ms2: AxisMeans,
     pub warnings: Vec<WarningView>,
     /// What the decoder learnt about the source (time column, start time, columns, …).
-    #[schema(value_type = Object)]
+    #[schema(value_type = spinedose_core::ingest::SourceInfo)]
     pub source: serde_json::Value,
 }
 
@@ -274,6 +274,9 @@ pub async fn upload(
         axis_map: q.axis_map.clone(),
         file_name: q.file_name.clone(),
         resample_irregular: q.resample_irregular,
+        size_hint_bytes: headers
+            .get(header::CONTENT_LENGTH)
+            .and_then(|v| v.to_str().ok()?.parse().ok()),
     };
     let preamble = format!("{query_string}\n");
 
