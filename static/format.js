@@ -80,6 +80,11 @@ function problemKind(problem) {
   return match ? match[1] : null;
 }
 
+/** A message as a sentence: capital first letter (the service writes details in lower case). */
+export function sentence(text) {
+  return text.charAt(0).toUpperCase() + text.slice(1);
+}
+
 /** Human words for what went wrong, from an ApiError (or any Error). Returns `{title, lines[]}`. */
 export function explainProblem(error) {
   const problem = error && error.problem ? error.problem : { title: error ? String(error.message || error) : "Unknown error" };
@@ -106,13 +111,15 @@ export function explainProblem(error) {
     if (!problem.title && !kind) title = "The server failed";
     lines.push("This is not caused by your file. Try again; if it keeps failing, tell the administrator.");
   }
-  if (problem.detail) lines.unshift(problem.detail);
+  if (problem.detail) lines.unshift(sentence(String(problem.detail)));
   const where = [];
   if (problem.line !== undefined && problem.line !== null) where.push(`line ${problem.line}`);
   if (problem.column !== undefined && problem.column !== null) where.push(`column ${problem.column}`);
   if (problem.field !== undefined && problem.field !== null && problem.field !== "") where.push(`field “${problem.field}”`);
   const inFile = problem.line !== undefined && problem.line !== null;
-  if (where.length) lines.push(inFile ? `In the file at ${where.join(", ")}.` : `About the ${where.join(", ")}.`);
+  // The service's detail often names the place already ("line 3, column 3 (ay_m_s2): …"): say it once.
+  const alreadySaid = inFile && String(problem.detail || "").includes(`line ${problem.line}`);
+  if (where.length && !alreadySaid) lines.push(inFile ? `In the file at ${where.join(", ")}.` : `About the ${where.join(", ")}.`);
   if (Array.isArray(problem.errors)) {
     for (const item of problem.errors.slice(0, 5)) {
       lines.push(typeof item === "string" ? item : [item.field || item.pointer, item.detail || item.message].filter(Boolean).join(": "));

@@ -2,7 +2,7 @@
 
 import { fetchPlot, getRecording } from "./api.js";
 import { $, h, showProblem } from "./dom.js";
-import { dateTime, explainProblem, int, num, progressFraction, riskClass, statusLabel } from "./format.js";
+import { dateTime, explainProblem, int, num, progressFraction, riskClass, sentence, statusLabel } from "./format.js";
 import { followAssessment } from "./follow.js";
 import { insertSvg } from "./svg.js";
 
@@ -192,21 +192,30 @@ function renderInputs(report) {
 function renderWarnings(report) {
   const list = $("#warnings");
   const warnings = report.input?.warnings || [];
-  list.replaceChildren(...warnings.map((w) => h("li", { class: "notice warn", dataset: { code: w.code } }, w.message || w.code)));
+  list.replaceChildren(...warnings.map((w) => h("li", { class: "notice warn", dataset: { code: w.code } }, sentence(String(w.message || w.code)))));
   list.hidden = warnings.length === 0;
 }
+
+// Object URLs of the current plots, released when the next assessment is shown.
+const plotUrls = [];
 
 async function renderPlots(id, signal, onUnauthorized) {
   const container = $("#plots");
   container.replaceChildren();
+  for (const url of plotUrls.splice(0)) URL.revokeObjectURL(url);
   await Promise.all(
     PLOTS.map(async (plot) => {
       const body = h("div", { class: "plot-body", "aria-busy": "true" }, h("p", { class: "hint" }, "Loading…"));
-      const figure = h("figure", { class: "card plot", dataset: { plot: plot.name } }, body, h("figcaption", {}, plot.caption));
+      const caption = h("figcaption", {}, h("span", {}, plot.caption));
+      const figure = h("figure", { class: "card plot", dataset: { plot: plot.name } }, body, caption);
       container.append(figure);
       try {
         const svg = await fetchPlot(id, plot.name, signal);
         insertSvg(body, svg, plot.caption);
+        // The full-size image on its own (handy on a phone, where the plot is scaled down).
+        const url = URL.createObjectURL(new Blob([svg], { type: "image/svg+xml" }));
+        plotUrls.push(url);
+        caption.append(h("a", { href: url, target: "_blank", rel: "noopener" }, "Full size", h("span", { class: "visually-hidden" }, `: ${plot.caption}`)));
       } catch (err) {
         if (err.name === "AbortError") return;
         if (err.status === 401) onUnauthorized();

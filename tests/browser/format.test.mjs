@@ -52,7 +52,7 @@ test("a bad recording's problem names the line, column and field", () => {
     },
   });
   assert.equal(explained.title, "The recording could not be read");
-  assert.deepEqual(explained.lines, ["expected a number, found \"abc\"", "In the file at line 3, column 3, field “ay_m_s2”."]);
+  assert.deepEqual(explained.lines, ["Expected a number, found \"abc\"", "In the file at line 3, column 3, field “ay_m_s2”."]);
 });
 
 test("a refused key and an oversized file are said plainly", () => {
@@ -65,8 +65,16 @@ test("a refused key and an oversized file are said plainly", () => {
 test("the service's problem types get titles a person understands", () => {
   const queueFull = explainProblem({ status: 503, problem: { type: "/problems/queue-full", title: "Service Unavailable", detail: "the job queue is full; retry later" } });
   assert.equal(queueFull.title, "The server is busy");
-  assert.equal(queueFull.lines[0], "the job queue is full; retry later");
-  const validation = explainProblem({ status: 422, problem: { type: "/problems/validation", title: "Unprocessable Entity", detail: "body_mass_kg must be positive", field: "subject.body_mass_kg" } });
+  assert.equal(queueFull.lines[0], "The job queue is full; retry later");
+  const validation = explainProblem({ status: 422, problem: { type: "/problems/validation", title: "Unprocessable Entity", detail: "body mass must be positive", field: "subject.body_mass_kg" } });
   assert.equal(validation.title, "Some values were not accepted");
-  assert.deepEqual(validation.lines, ["body_mass_kg must be positive", "About the field “subject.body_mass_kg”."]);
+  assert.deepEqual(validation.lines, ["Body mass must be positive", "About the field “subject.body_mass_kg”."]);
+});
+
+test("a location the detail already names is not repeated", () => {
+  const explained = explainProblem({
+    status: 422,
+    problem: { type: "/problems/invalid-recording", title: "Unprocessable Entity", detail: "line 3, column 3 (ay_m_s2): not a number: \"abc\"", line: 3, column: 3, field: "ay_m_s2" },
+  });
+  assert.deepEqual(explained, { title: "The recording could not be read", lines: ["Line 3, column 3 (ay_m_s2): not a number: \"abc\""] });
 });
