@@ -160,12 +160,15 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
     setUpload(0, "0 %");
     setJob(0, "");
     status.textContent = `Uploading ${file.name}…`;
+    // What failed, in words, if something does.
+    let stage = "The upload was refused.";
     try {
       const recording = await uploadRecording(file, parts.upload, (loaded, total) => {
         setUpload(loaded / total, `${Math.round((100 * loaded) / total)} %`);
       });
       setUpload(1, "Done");
       status.textContent = "Uploaded. Starting the assessment…";
+      stage = "The assessment could not be started.";
       const recordingId = recording.id ?? recording.recording_id;
       const queued = await createAssessment({
         recording_id: recordingId,
@@ -173,6 +176,7 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
         subject: parts.subject,
       });
       const id = queued.id ?? queued.assessment_id;
+      stage = "The assessment's progress could not be read.";
       const final = await followAssessment(id, (update) => {
         const fraction = progressFraction(update.progress);
         setJob(fraction, fraction === null ? "" : `${Math.round(fraction * 100)} %`);
@@ -192,7 +196,7 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
         onUnauthorized();
         return;
       }
-      status.textContent = "Stopped.";
+      status.textContent = stage;
       showProblem(problemBox, explainProblem(err));
       // A refused exposure or subject value names its field (`subject.body_mass_kg`): point at it.
       const field = String(err.problem?.field ?? "").split(".").pop();

@@ -126,6 +126,9 @@ async function main() {
     await problem.waitFor({ state: "visible", timeout: 30_000 });
     const problemText = (await problem.innerText()).trim();
     check(problemText.length > 10, `a broken file is explained: "${problemText.replace(/\s+/g, " ")}"`);
+    check(/line 3/i.test(problemText), "the explanation names the line of the bad value");
+    await problem.scrollIntoViewIfNeeded();
+    await page.screenshot({ path: path.join(artifacts, "dashboard-upload-problem.png") });
 
     // 3. The example recording: upload, follow the job, land on the result.
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
@@ -221,7 +224,38 @@ async function main() {
     await row.waitFor({ state: "visible", timeout: 10_000 });
     const rowText = await row.innerText();
     check(rowText.includes("op-browser-test") && rowText.includes("wheel-loader-7"), `the list shows the assessment with operator and vehicle: "${rowText.replace(/\s+/g, " ")}"`);
+
+    // 9. Paging: ten more assessments of the same recording push ours to the second page (10 a page).
+    for (let i = 0; i < 10; i += 1) {
+      const response = await fetch(new URL("/api/v1/assessments", baseUrl), {
+        method: "POST",
+        headers: { Authorization: `Bearer ${apiKey}`, "Content-Type": "application/json" },
+        body: JSON.stringify({ recording_id: assessment.recording_id }),
+      });
+      if (response.status !== 202) throw new Error(`POST /api/v1/assessments: HTTP ${response.status} ${await response.text()}`);
+    }
+    const apiPage1 = await (await api("/api/v1/assessments?limit=10")).json();
+    const apiPage2 = await (await api(`/api/v1/assessments?limit=10&cursor=${encodeURIComponent(apiPage1.next_cursor)}`)).json();
+    const idsOf = (items) => items.map((item) => item.id).join(",");
+    const shownIds = () => page.locator("#list-table tbody tr").evaluateAll((rows) => rows.map((row) => row.dataset.id).join(","));
+    const newest = apiPage1.items[0].id;
+    await page.getByRole("link", { name: "New assessment" }).click();
+    await page.getByRole("link", { name: "Recent" }).click();
+    await page.locator(`#list-table tbody tr[data-id="${newest}"]`).waitFor({ state: "visible", timeout: 10_000 });
+    check((await shownIds()) === idsOf(apiPage1.items), "the first page lists the API's first 10 assessments, newest first");
+    check((await page.locator(`#list-table tbody tr[data-id="${id}"]`).count()) === 0, "our assessment is not on the first page any more");
+    check(await page.locator("#list-newer").isDisabled(), "“Newer” is disabled on the first page");
     await page.screenshot({ path: path.join(artifacts, "dashboard-list-desktop.png"), fullPage: true });
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.screenshot({ path: path.join(artifacts, "dashboard-list-phone.png") });
+    await page.setViewportSize({ width: 1280, height: 900 });
+    await page.getByRole("button", { name: "Older →" }).click();
+    await page.locator(`#list-table tbody tr[data-id="${id}"]`).waitFor({ state: "visible", timeout: 10_000 });
+    check((await shownIds()) === idsOf(apiPage2.items), "“Older” shows the API's next page (by its cursor), which holds our assessment");
+    check((await page.locator("#list-older").isDisabled()) === !apiPage2.next_cursor, "“Older” is enabled exactly when the API has a further page");
+    await page.getByRole("button", { name: "← Newer" }).click();
+    await page.locator(`#list-table tbody tr[data-id="${newest}"]`).waitFor({ state: "visible", timeout: 10_000 });
+    check(true, "“Newer” goes back to the first page");
 
     check(pageErrors.length === 0, `no script errors in the page${pageErrors.length ? `: ${pageErrors.join(" | ")}` : ""}`);
     check(outsideRequests.length === 0, `nothing fetched from outside the server${outsideRequests.length ? `: ${outsideRequests.join(", ")}` : ""}`);
