@@ -110,6 +110,13 @@ async function main() {
       "the key is kept in sessionStorage",
     );
 
+    const unlabelled = await page.evaluate(() =>
+      [...document.querySelectorAll("#upload-form input, #upload-form select")]
+        .filter((el) => el.labels.length === 0)
+        .map((el) => el.name || el.id),
+    );
+    check(unlabelled.length === 0, `every form control has a label${unlabelled.length ? ` (not: ${unlabelled.join(", ")})` : ""}`);
+
     // 2. A broken recording, dropped on the drop zone, gets a problem in words.
     const broken = "time_s,ax_m_s2,ay_m_s2,az_m_s2\n0.000,0.1,0.2,0.3\n0.001,0.1,abc,0.3\n0.002,0.1,0.2,0.3\n";
     const dataTransfer = await page.evaluateHandle((text) => {
