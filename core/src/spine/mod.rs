@@ -28,6 +28,9 @@ use model::{State, StateSpace};
 use rk4::Rk4;
 use serde::{Deserialize, Serialize};
 
+/// Lowest sample rate the model accepts, Hz.
+pub const MIN_RATE_HZ: f64 = 1.0;
+
 /// What was wrong with a model run's inputs, or the run itself.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SpineError {
@@ -39,6 +42,10 @@ pub enum SpineError {
     EmptyInput,
     #[error("seat acceleration sample {index} is not a finite number")]
     NonFiniteInput { index: usize },
+    #[error(
+        "sample rate {rate_hz} Hz is below {MIN_RATE_HZ} Hz: the model's modes (5–42 Hz) cannot be followed"
+    )]
+    RateTooLow { rate_hz: f64 },
     #[error(
         "the {integrator:?} integration diverged (step {step_s} s): RK4 needs h ≤ 2.07 ms on this model; \
          leave sub-stepping on"
@@ -141,16 +148,10 @@ pub fn simulate(
     body_mass: BodyMass,
     options: &SpineOptions,
 ) -> Result<Simulation, SpineError> {
-    let mut series = Series::with_capacity(fs.hz(), seat_z_ms2.len());
+    let mut series = Series::zeroed(fs.hz(), seat_z_ms2.len());
+    let mut columns = series.columns_mut();
     let summary = run(seat_z_ms2, fs, body_mass, options, |u, s| {
-        series.seat_z_ms2.push(u as f32);
-        let [a0, a1, a2, a3] = s.acceleration_ms2;
-        series.pelvis_z_ms2.push(a0 as f32);
-        series.lower_torso_z_ms2.push(a1 as f32);
-        series.upper_torso_z_ms2.push(a2 as f32);
-        series.head_neck_z_ms2.push(a3 as f32);
-        series.seat_force_n.push(s.seat_force_n as f32);
-        series.l5s1_force_n.push(s.l5s1_force_n as f32);
+        columns.write(u, s)
     })?;
     Ok(Simulation { series, summary })
 }
@@ -182,6 +183,10 @@ fn run(
     if let Some(index) = input.iter().position(|v| !v.is_finite()) {
         return Err(SpineError::NonFiniteInput { index });
     }
+    if fs.hz() < MIN_RATE_HZ {
+        // also bounds RK4's sub-steps per sample (≤ 1000)
+        return Err(SpineError::RateTooLow { rate_hz: fs.hz() });
+    }
     let max_step = options.rk4_max_step_s;
     if max_step.is_nan() || max_step <= 0.0 {
         return Err(SpineError::InvalidOptions(format!(
@@ -201,18 +206,27 @@ fn run(
         Integrator::Rk4 => {
             let n = rk4::sub_steps(dt, max_step);
             let rk = Rk4::new(&ss, dt, n, compression_only);
-            let (x, t) = integrate(
-                input,
-                &ss,
-                compression_only,
-                |x, a, b| rk.step(x, a, b),
-                sink,
-            );
+            let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
+                let k1 = rk.derivative(x, u0);
+                let acc = Rk4::accelerations(&k1, u0);
+                if let Some(u1) = u1 {
+                    rk.step_from(x, k1, u0, u1);
+                }
+                acc
+            };
+            let (x, t) = integrate(input, &ss, compression_only, advance, sink);
             (rk.h_s(), n, x, t)
         }
         Integrator::Exact => {
             let ex = ExactStep::new(&ss.a, &ss.b, dt);
-            let (x, t) = integrate(input, &ss, false, |x, a, b| ex.step(x, a, b), sink);
+            let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
+                let acc = ss.accelerations(x);
+                if let Some(u1) = u1 {
+                    ex.step(x, u0, u1);
+                }
+                acc
+            };
+            let (x, t) = integrate(input, &ss, false, advance, sink);
             (dt, 1, x, t)
         }
     };
@@ -242,25 +256,25 @@ fn run(
     })
 }
 
-/// Samples the outputs at each input instant, then steps to the next one (input linear in between).
+/// At each input instant: the outputs at x, then the step to the next instant (input linear in between).
+/// `advance(x, u_k, u_{k+1})` returns the body accelerations at x and steps x when there is a next sample.
 #[inline(always)]
 fn integrate(
     input: &[f32],
     ss: &StateSpace,
     compression_only: bool,
-    step: impl Fn(&mut State, f64, f64),
+    mut advance: impl FnMut(&mut State, f64, Option<f64>) -> [f64; 4],
     mut sink: impl FnMut(f64, &Sample),
 ) -> (State, Tracker) {
     let mut x = State::zeros();
     let mut tracker = Tracker::new();
     let mut it = input.iter().map(|&v| f64::from(v)).enumerate().peekable();
     while let Some((i, u0)) = it.next() {
-        let s = forces::sample(ss, &x, compression_only);
+        let x_k = x;
+        let acc = advance(&mut x, u0, it.peek().map(|&(_, u1)| u1));
+        let s = forces::sample(ss, &x_k, acc, compression_only);
         tracker.push(i, &s);
         sink(u0, &s);
-        if let Some(&(_, u1)) = it.peek() {
-            step(&mut x, u0, u1);
-        }
     }
     (x, tracker)
 }
