@@ -1,6 +1,7 @@
 //! API integration tests: a real server per test on port 0, a real SQLite file, real HTTP.
 
 mod assessments;
+mod curl_flow;
 mod auth;
 mod errors;
 mod flow;

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The whole API flow with curl, as the README shows it:
+#   upload a recording → queue an assessment → poll → report → a plot.
+# Usage: tests/curl_flow.sh [FILE]   (env: SPINEDOSE_URL, default http://127.0.0.1:8080;
+#                                     SPINEDOSE_KEY, default the contents of ./data/initial-api-key)
+set -euo pipefail
+
+URL="${SPINEDOSE_URL:-http://127.0.0.1:8080}"
+KEY="${SPINEDOSE_KEY:-$(cat ./data/initial-api-key)}"
+FILE="${1:-tests/fixtures/seatpad_generic_1000Hz_ms2.csv}"
+AUTH="Authorization: Bearer $KEY"
+first_id() { grep -o '"id":"[^"]*"' | head -n 1 | cut -d '"' -f 4; }
+
+# 1. Upload the recording (CSV here; JSON and raw f32 work the same with their content types).
+recording=$(curl -sS --fail-with-body -H "$AUTH" -H "Content-Type: text/csv" \
+  -H "Idempotency-Key: $(basename "$FILE")-1" --data-binary @"$FILE" \
+  "$URL/api/v1/recordings?operator_id=op-17&vehicle_id=loader-3")
+recording_id=$(echo "$recording" | first_id)
+echo "recording $recording_id" >&2
+
+# 2. Queue an assessment: 6 h a day, 220 days a year, from age 25 for 30 years, 82 kg.
+assessment=$(curl -sS --fail-with-body -H "$AUTH" -H "Content-Type: application/json" \
+  -d "{\"recording_id\":\"$recording_id\",\"exposure\":{\"daily_exposure_h\":6,\"days_per_year\":220,\"age_start_years\":25,\"exposure_years\":30},\"subject\":{\"body_mass_kg\":82}}" \
+  "$URL/api/v1/assessments")
+assessment_id=$(echo "$assessment" | first_id)
+echo "assessment $assessment_id queued" >&2
+
+# 3. Poll until it is done (or failed).
+for _ in $(seq 1 600); do
+  result=$(curl -sS --fail-with-body -H "$AUTH" "$URL/api/v1/assessments/$assessment_id")
+  status=$(echo "$result" | grep -o '"status":"[a-z]*"' | head -n 1 | cut -d '"' -f 4)
+  [ "$status" = done ] || [ "$status" = failed ] && break
+  sleep 0.2
+done
+echo "assessment $assessment_id $status" >&2
+[ "$status" = done ] || { echo "$result" >&2; exit 1; }
+
+# 4. The report is in the assessment; plots are SVG.
+echo "$result"
+curl -sS --fail-with-body -H "$AUTH" -o r_by_year.svg "$URL/api/v1/assessments/$assessment_id/plots/r_by_year.svg"
+echo "plot written to r_by_year.svg" >&2
