@@ -1467,7 +1467,7 @@ components:
           type: array
           items:
             $ref: '#/components/schemas/CurvePoint'
-          description: 0 to max(10 m/s², peak) in 0.25 m/s² steps.
+          description: 41 points from 0 to max(10 m/s², peak) (0.25 m/s² steps up to 10 m/s²).
         peak_acceleration_ms2:
           type: number
           format: double

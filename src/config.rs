@@ -32,7 +32,12 @@ pub struct ServeConfig {
     pub shutdown_grace_s: f64,
     /// Test hook: a worker holds each job this long (heartbeating) before computing, so a crash test can
     /// kill the process while a job runs.
-    #[arg(long, env = "SPINEDOSE_DEBUG_JOB_DELAY_MS", default_value_t = 0, hide = true)]
+    #[arg(
+        long,
+        env = "SPINEDOSE_DEBUG_JOB_DELAY_MS",
+        default_value_t = 0,
+        hide = true
+    )]
     pub debug_job_delay_ms: u64,
 }
 

@@ -9,7 +9,15 @@ use std::time::Duration;
 /// Starts `spinedose serve` on port 0 and returns the child and its address (read from stdout).
 fn start(data_dir: &Path, extra: &[&str]) -> (Child, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_spinedose"))
-        .args(["serve", "--bind", "127.0.0.1:0", "--workers", "1", "--lease-s", "1"])
+        .args([
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--workers",
+            "1",
+            "--lease-s",
+            "1",
+        ])
         .arg("--data-dir")
         .arg(data_dir)
         .args(extra)
@@ -59,7 +67,10 @@ async fn sigkill_during_a_job_then_restart_finishes_it_once() {
     let dir = tempfile::tempdir().unwrap();
     // The first process holds each job 30 s before computing: it is surely running when killed.
     let (mut first, address) = start(dir.path(), &["--debug-job-delay-ms", "30000"]);
-    let key = std::fs::read_to_string(dir.path().join("initial-api-key")).unwrap().trim().to_owned();
+    let key = std::fs::read_to_string(dir.path().join("initial-api-key"))
+        .unwrap()
+        .trim()
+        .to_owned();
     let client = reqwest::Client::new();
     let upload: serde_json::Value = client
         .post(format!("{address}/api/v1/recordings?sample_rate_hz=1000"))
@@ -112,6 +123,10 @@ async fn sigkill_during_a_job_then_restart_finishes_it_once() {
     second.wait().unwrap();
 
     let store = spinedose::store::Store::open(dir.path()).await.unwrap();
-    assert_eq!(store.result_count(&id).await.unwrap(), 1, "exactly one result row");
+    assert_eq!(
+        store.result_count(&id).await.unwrap(),
+        1,
+        "exactly one result row"
+    );
     store.close().await;
 }

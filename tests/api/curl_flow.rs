@@ -5,7 +5,11 @@ use std::path::Path;
 
 #[tokio::test]
 async fn the_readme_curl_flow_runs() {
-    if std::process::Command::new("curl").arg("--version").output().is_err() {
+    if std::process::Command::new("curl")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
         panic!("curl is needed for this test (apt-get install curl)");
     }
     let app = spawn_app().await;
@@ -22,7 +26,8 @@ async fn the_readme_curl_flow_runs() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "curl_flow.sh failed: {stderr}");
-    let result: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the script prints the assessment");
+    let result: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("the script prints the assessment");
     assert_eq!(result["status"], "done");
     assert!(result["report"]["iso2631_5"]["s_ed_mpa"].is_number());
     let svg = std::fs::read_to_string(work.path().join("r_by_year.svg")).unwrap();

@@ -29,7 +29,9 @@ pub async fn spawn_app_with(
     configure: impl FnOnce(&mut ServeConfig),
     compute: Option<Compute>,
 ) -> TestApp {
-    spinedose::telemetry::init_logs();
+    if std::env::var_os("SPINEDOSE_TEST_LOG").is_some() {
+        spinedose::telemetry::init_logs();
+    }
     let data_dir = tempfile::tempdir().expect("temp dir");
     let mut config = ServeConfig::for_data_dir(
         data_dir.path().to_path_buf(),

@@ -1,8 +1,8 @@
 //! API integration tests: a real server per test on port 0, a real SQLite file, real HTTP.
 
 mod assessments;
-mod curl_flow;
 mod auth;
+mod curl_flow;
 mod errors;
 mod flow;
 mod helpers;
