@@ -2,6 +2,7 @@
 
 mod assessments;
 mod auth;
+mod curl_flow;
 mod errors;
 mod flow;
 mod helpers;
