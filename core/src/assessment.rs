@@ -78,7 +78,7 @@ pub fn assess(
     progress(0.05);
 
     let iso2631_1 =
-        match iso2631_1::evaluate(&rec, &options.exposure, &options.limits, &mut warnings) {
+        match evaluate_iso2631_1(&rec, options, &mut warnings) {
             Ok(section) => Some(section),
             Err(e) => {
                 warnings.push(Warning::new(
@@ -101,31 +101,26 @@ pub fn assess(
         .fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
     let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
     let body_mass = options.subject.body_mass();
-    let (spine_report, series) = if options.keep_series {
-        let simulation = spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine)?;
-        simulation
-            .series
-            .l5s1_force_n
-            .iter()
-            .for_each(|&f| route.push(f64::from(f)));
-        (simulation.summary, Some(simulation.series))
+    let simulated = if options.keep_series {
+        spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine).map(|simulation| {
+            simulation.series.l5s1_force_n.iter().for_each(|&f| route.push(f64::from(f)));
+            (simulation.summary, Some(simulation.series))
+        })
     } else {
-        let summary = spine::simulate_summary(
-            rec.axis(Axis::Z),
-            rec.rate(),
-            body_mass,
-            &options.spine,
-            |f| route.push(f),
-        )?;
-        (summary, None)
+        spine::simulate_summary(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine, |f| route.push(f))
+            .map(|summary| (summary, None))
+    };
+    let (spine_report, series) = match simulated {
+        Ok((summary, series)) => (Some(summary), series),
+        Err(e) => {
+            warnings.push(Warning::new("spine_omitted", format!("spine model not run: {e}")));
+            (None, None)
+        }
     };
     progress(0.9);
-    let irf = irf::report(
-        peak_seat_z_ms2,
-        route.finish(spine_report.l5s1_force_n.static_n),
-        &options.subject,
-        &options.irf,
-    );
+    // Without a model run the IRF keeps its seat route only.
+    let model_route = spine_report.as_ref().and_then(|s| route.finish(s.l5s1_force_n.static_n));
+    let irf = irf::report(peak_seat_z_ms2, model_route, &options.subject, &options.irf);
     progress(1.0);
 
     let report = Report {
@@ -142,10 +137,31 @@ pub fn assess(
         exposure: ExposureSection::new(&options.exposure, &options.subject),
         iso2631_1,
         iso2631_5,
-        spine: Some(spine_report),
+        spine: spine_report,
         irf: Some(irf),
     };
     Ok(Assessment { report, series })
+}
+
+/// Below this rate the bilinear weightings lose accuracy near 80 Hz (Wk −3.4 % at 400 Hz, −55 % at 256 Hz),
+/// so ISO 2631-1 runs on the record upsampled to it; the anti-aliased resampler adds no content.
+const ISO2631_1_MIN_FILTER_RATE_HZ: f64 = 1000.0;
+
+/// ISO 2631-1 at the recording's rate, or upsampled to 1 kHz when the record is between 160 Hz and 1 kHz.
+/// Below 160 Hz the health band is not covered anyway: evaluated as recorded, with the module's warning.
+fn evaluate_iso2631_1(
+    rec: &Recording,
+    options: &AssessmentOptions,
+    warnings: &mut Vec<Warning>,
+) -> Result<iso2631_1::Iso2631_1Report, iso2631_1::Iso2631_1Error> {
+    let fs = rec.rate().hz();
+    match SampleRate::new(ISO2631_1_MIN_FILTER_RATE_HZ) {
+        Ok(target) if (iso2631_5::MODEL_RATE_HZ..ISO2631_1_MIN_FILTER_RATE_HZ).contains(&fs) => {
+            let upsampled = condition::resample(rec, target);
+            iso2631_1::evaluate(&upsampled, &options.exposure, &options.limits, warnings)
+        }
+        _ => iso2631_1::evaluate(rec, &options.exposure, &options.limits, warnings),
+    }
 }
 
 /// ISO 2631-5:2004 defines its lumbar models at 160 Hz only: resample to it, and omit the section below it.

@@ -175,7 +175,8 @@ pub fn irf_seat_percent(peak_acceleration_ms2: f64, age_years: f64) -> f64 {
 }
 
 /// A_30(age): the seat acceleration giving IRF 30 % by Eq. 2, (0.30 σ_u − 0.27) / 0.16 m/s²
-/// (≈ Eq. 8, −0.15 age + 11.48); 0 when the static stress alone reaches 30 %.
+/// (a straight-line fit through the paper's three ages reproduces Eq. 8, −0.15 age + 11.48, to −0.153, 11.42);
+/// 0 when the static stress alone reaches 30 %.
 pub fn a30_ms2(age_years: f64) -> f64 {
     let sigma = ENDURANCE_LIMIT_PERCENT / 100.0 * sigma_u_mpa(age_years);
     ((sigma - EQ2_INTERCEPT_MPA) / EQ2_SLOPE_MPA_PER_MS2).max(0.0)

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 /// Why a set of samples is not a valid recording.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RecordingError {
-    #[error("sample rate must be a finite number above 0 Hz, got {0}")]
+    #[error("sample rate must be a finite number above 0 Hz and at most 100 kHz, got {0}")]
     InvalidRate(f64),
     #[error("the recording is empty: no samples")]
     Empty,
@@ -14,14 +14,19 @@ pub enum RecordingError {
     NonFinite { axis: Axis, index: usize },
 }
 
-/// Sample rate f_s in Hz; finite and strictly positive once constructed.
+/// Sample rate f_s in Hz; finite, strictly positive and at most [`SampleRate::MAX_HZ`] once constructed.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Serialize, Deserialize)]
 #[serde(try_from = "f64", into = "f64")]
 pub struct SampleRate(f64);
 
 impl SampleRate {
+    /// 100 kHz: far above any seat accelerometer (an HVM200 records at 7.2 kHz), and it bounds every
+    /// per-second buffer (the 1 s MTVV window, resampler phases) so a typo like `--sample-rate 1e30`
+    /// is refused instead of asking for exabytes.
+    pub const MAX_HZ: f64 = 100_000.0;
+
     pub fn new(hz: f64) -> Result<Self, RecordingError> {
-        if hz.is_finite() && hz > 0.0 {
+        if hz.is_finite() && hz > 0.0 && hz <= Self::MAX_HZ {
             Ok(Self(hz))
         } else {
             Err(RecordingError::InvalidRate(hz))
@@ -140,7 +145,7 @@ mod tests {
 
     #[test]
     fn rejects_bad_rates() {
-        for hz in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        for hz in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e30, 100_001.0] {
             assert!(SampleRate::new(hz).is_err(), "{hz}");
         }
     }

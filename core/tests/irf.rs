@@ -142,7 +142,7 @@ fn model_route_on_a_silent_record_is_the_static_stress() {
     let s = subject(65.0);
     let r = irf::evaluate(0.0, &sim.series.l5s1_force_n, fs, &s, &IrfParams::default());
     // by hand: F = g (8.62 + 28.49 + 5.31) kg, σ = F cos 15° / 1500 mm², σ_u(65) = 3 (0.18/0.23)² MPa
-    let force = 9.80665 * (8.62 + 28.49 + 5.31);
+    let force = G_MS2 * (8.62 + 28.49 + 5.31);
     let stress = force * (15.0f64).to_radians().cos() / 1500.0;
     let su = 3.0 * (0.18f64 / 0.23).powi(2);
     let m = r.model.clone().unwrap();
@@ -175,7 +175,6 @@ fn model_route_on_a_silent_record_is_the_static_stress() {
     assert!(json["seat"]["a30_ms2"].is_f64());
     // the static stress is the paper's σ_stat = 0.26 MPa to its precision
     assert!((stress - 0.26).abs() < 0.01);
-    let _ = G_MS2;
 }
 
 #[test]

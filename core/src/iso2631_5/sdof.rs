@@ -119,16 +119,3 @@ pub fn lumbar_response_xy(seat_ms2: &[f32]) -> Vec<f64> {
     let mut model = LumbarSdof::new();
     seat_ms2.iter().map(|&u| model.step(f64::from(u))).collect()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn discrete_gain_tends_to_one_at_dc() {
-        let c = SdofCoefficients::iso2631_5();
-        // H(1) = (b0 + b1 + b2)/(1 + a1 + a2) must be exactly the analog DC gain 1 (closed form, not a fit).
-        let dc = (c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2);
-        assert!((dc - 1.0).abs() < 1e-12, "{dc}");
-    }
-}

@@ -47,8 +47,8 @@ pub enum SpineError {
     )]
     RateTooLow { rate_hz: f64 },
     #[error(
-        "the {integrator:?} integration diverged (step {step_s} s): RK4 needs h ≤ 2.07 ms on this model; \
-         leave sub-stepping on"
+        "the {integrator:?} integration diverged (step {step_s} s): RK4 needs h·|λ_max| below about 2.5 \
+         (h ≤ 2.07 ms on the default set); leave sub-stepping on"
     )]
     Diverged { integrator: Integrator, step_s: f64 },
 }
@@ -204,7 +204,10 @@ fn run(
     };
     let (step_s, sub_steps, x_end, tracker) = match integrator {
         Integrator::Rk4 => {
-            let n = rk4::sub_steps(dt, max_step);
+            // h ≤ 1 ms suits the default set; a scaled or user-supplied set can have a faster pole
+            // (masses-only at 20 kg: −5142 s⁻¹), so the step also stays inside RK4's stability region.
+            let limit = max_step.min(rk4::stable_step_s(&params));
+            let n = rk4::sub_steps(dt, if max_step.is_finite() { limit } else { max_step });
             let rk = Rk4::new(&ss, dt, n, compression_only);
             let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
                 let k1 = rk.derivative(x, u0);

@@ -75,9 +75,9 @@ impl TryFrom<ModelParamsInput> for ModelParams {
     type Error = SpineError;
     fn try_from(input: ModelParamsInput) -> Result<Self, SpineError> {
         let nominal = input.nominal_body_mass_kg;
-        if !(nominal.is_finite() && nominal > 0.0) {
+        if BodyMass::new(nominal).is_err() {
             return Err(SpineError::InvalidParams(format!(
-                "nominal_body_mass_kg must be a finite number above 0, got {nominal}"
+                "nominal_body_mass_kg must be between 20 and 300 kg, got {nominal}"
             )));
         }
         let mut p = ModelParams::new(input.bodies)?;
@@ -205,8 +205,9 @@ impl ModelParams {
     }
 
     /// The set for `body_mass` with ratio r = body_mass / nominal: [`MassScaling::Proportional`] multiplies
-    /// m, k and c by r (poles unchanged); [`MassScaling::MassesOnly`] multiplies m alone, so every pole scales
-    /// by 1/√r (undamped frequencies by √(nominal/body_mass)). Both keep the set valid for r > 0.
+    /// m, k and c by r (poles unchanged); [`MassScaling::MassesOnly`] multiplies m alone, so the undamped
+    /// frequencies scale by √(nominal/body_mass) while the over-damped poles (≈ c/m) move by up to 1/r
+    /// (the RK4 step follows them, see `rk4::stable_step_s`). Both keep the set valid for r > 0.
     pub fn scaled(&self, body_mass: BodyMass, rule: MassScaling) -> Self {
         let r = body_mass.kg() / self.nominal_body_mass_kg;
         let mut out = self.clone();

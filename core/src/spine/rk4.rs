@@ -9,6 +9,16 @@ use super::model::{State, StateSpace};
 /// Largest sub-step the automatic sub-stepping allows, s.
 pub const MAX_STEP_S: f64 = 1e-3;
 
+/// RK4 stays stable while h·|λ| ≤ 2.785 on the negative real axis (less for lightly damped complex
+/// poles); 2.5/|λ_max| keeps a margin for every pole of the set. Infinite if the poles cannot be computed
+/// (the caller's own limit then applies).
+pub fn stable_step_s(params: &super::params::ModelParams) -> f64 {
+    super::modal::poles(params)
+        .map(|poles| poles.iter().map(|p| p.norm()).fold(0.0_f64, f64::max))
+        .filter(|m| *m > 0.0)
+        .map_or(f64::INFINITY, |m| 2.5 / m)
+}
+
 /// Number of equal sub-steps so that dt / n ≤ max_step_s (at least one; an infinite limit means none).
 pub fn sub_steps(dt_s: f64, max_step_s: f64) -> u32 {
     // the 1e-9 keeps 1 kHz data (dt = 1 ms, up to rounding) at one sub-step
