@@ -1,6 +1,6 @@
 //! CSV decoding throughput (MB/s) on a generated 1 kHz `t,x,y,z` table, against a baseline that uses
-//! the `csv` crate's record path with the same float parser (the reason the ingest row parser is
-//! hand-written). The 8-hour file and peak RSS: `scripts/bench-parse.sh`.
+//! the `csv` crate's record path with fast-float2 and none of the ingest checks (time regularity, located
+//! errors, units). The 8-hour file and peak RSS: `scripts/bench-parse.sh`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use spinedose_core::ingest::{IngestOptions, decode};

@@ -9,7 +9,6 @@ use serde::{Deserialize, Serialize};
 /// once, so the map is a signed permutation; the default is the identity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema), schema(value_type = String, example = "x=-y,y=x,z=z"))]
 pub struct AxisMap {
     /// `source[iso.index()] = (source axis, negate)`.
     source: [(Axis, bool); 3],

@@ -1,12 +1,14 @@
 //! Delimited text (CSV, `;`-separated with decimal commas, tab-separated) → samples.
 //!
-//! Why a hand-written row parser: the `csv` crate's record path (`ByteRecord` + field iteration +
-//! float parsing) measured well below the 400 MB/s target on the 8-hour 1 kHz file, because every row pays
-//! for quote-state tracking and field bookkeeping that a numeric table never needs. Data rows are
-//! therefore split in place over a fixed buffer (memchr for newlines, fast-float2 `parse_partial` for
-//! numbers, which also finds where each field ends), and the `csv` crate reads the header and any
-//! quoted row, where quoting rules matter and speed does not. Only the decoded f32 samples grow with the
-//! file (plus the timestamps, and only when interpolation of irregular stamps was asked for).
+//! Why a hand-written row parser: data rows are split in place over a fixed buffer (memchr for newlines,
+//! a SWAR decimal parser that also finds where each field ends, see `number.rs`), so locating an error
+//! (physical line, field, column name) costs nothing on the good path and nothing but the f32 samples
+//! grows with the file. The `csv` crate reads the header and any quoted row, where quoting rules matter
+//! and speed does not. Measured (CPU time, 72 MB `t,x,y,z` file, contended 2-core dev VM): this path with
+//! every check 245 MB/s; `csv::ByteRecord` + fast-float2 with no checks at all 230 MB/s; the bare SWAR
+//! parse of the same fields 430 MB/s, so the per-row bookkeeping is what keeps it below the 400 MB/s
+//! target (see the final report of issue 2). Only the decoded f32 samples grow with the file (plus the
+//! timestamps, and only when interpolation of irregular stamps was asked for).
 
 use super::columns::{HeaderLayout, layout_from_header};
 use super::error::{IngestError, IngestErrorKind};

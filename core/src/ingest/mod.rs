@@ -139,6 +139,8 @@ pub struct SourceInfo {
     pub start_time: Option<String>,
     /// Source columns used for x, y, z (before axis mapping).
     pub columns: Vec<String>,
+    // `Warning` (axes.rs) has no ToSchema derive yet; described as objects until it does.
+    #[cfg_attr(feature = "openapi", schema(value_type = Vec<Object>))]
     pub warnings: Vec<Warning>,
 }
 
@@ -297,7 +299,10 @@ fn assemble(
         }
         None => match (declared, file_rate_hz) {
             (Some(d), _) => (d, false),
-            (None, Some(hz)) => (SampleRate::new(hz).map_err(rate_error)?, false),
+            (None, Some(hz)) => (
+                SampleRate::new(hz).map_err(|e| rate_error(e).with_field("sample_rate_hz"))?,
+                false,
+            ),
             (None, None) => {
                 return Err(IngestError::new(
                     IngestErrorKind::SampleRateRequired,
