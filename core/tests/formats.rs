@@ -500,3 +500,18 @@ fn formats_are_sniffed_without_a_name() {
         Format::Json
     );
 }
+
+#[test]
+fn epoch_seconds_and_relative_millis() {
+    let d = csv("unix_time,x,y,z\n1732780800.00,0,0,0\n1732780800.01,0,0,0\n1732780800.02,0,0,0\n")
+        .unwrap();
+    assert_eq!(d.source.time_column, Some(TimeKind::EpochSeconds));
+    assert!((d.recording.rate().hz() - 100.0).abs() < 1e-3);
+    assert_eq!(
+        d.source.start_time.as_deref(),
+        Some("2024-11-28T08:00:00.000Z")
+    );
+    let d = csv("t_ms,x,y,z\n0,0,0,0\n5,0,0,0\n10,0,0,0\n").unwrap();
+    assert_eq!(d.source.time_column, Some(TimeKind::RelativeMillis));
+    assert!((d.recording.rate().hz() - 200.0).abs() < 1e-9);
+}

@@ -160,7 +160,8 @@ pub struct HeaderLayout {
     pub accel: [usize; 3],
     /// The unit all three acceleration columns agree on, if any announces one.
     pub units_hint: Option<Units>,
-    /// Whether the time column's name says milliseconds (`_ms`, `[ms]`, `unix`).
+    /// Whether the time column's name says milliseconds (`_ms`, `[ms]`, `millis`). Unix stamps are told
+    /// apart by magnitude instead (ms ≥ 1e11, s ≥ 1e8), as `unix` names carry either.
     pub time_name_says_ms: bool,
 }
 
@@ -212,7 +213,7 @@ pub fn layout_from_header(names: &[String]) -> Result<HeaderLayout, String> {
         let toks = tokens(&names[i]);
         let lower = names[i].to_lowercase();
         toks.iter()
-            .any(|t| t == "ms" || t == "unix" || t == "millis" || t == "msec")
+            .any(|t| t == "ms" || t == "millis" || t == "msec")
             || lower.contains("[ms]")
             || lower.contains("(ms)")
     });
@@ -255,7 +256,10 @@ mod tests {
         ]))
         .unwrap();
         assert_eq!((l.time, l.accel, l.units_hint), (Some(0), [1, 2, 3], None));
-        assert!(l.time_name_says_ms);
+        assert!(
+            !l.time_name_says_ms,
+            "unix: magnitude decides between s and ms"
+        );
         let l =
             layout_from_header(&names(&["Zeit [s]", "X [m/s²]", "Y [m/s²]", "Z [m/s²]"])).unwrap();
         assert_eq!(

@@ -36,7 +36,8 @@ impl TimeKind {
         }
     }
 
-    /// Chooses the kind of a numeric time column from its name and its first value.
+    /// Chooses the kind of a numeric time column from its name and its first value: ≥ 1e11 is Unix ms
+    /// (after 1973), ≥ 1e8 Unix seconds unless the name says ms, smaller values are relative.
     pub fn from_numeric(first: f64, name_says_ms: bool) -> Self {
         let a = first.abs();
         if a >= 1e11 {
@@ -416,6 +417,23 @@ mod tests {
         assert_eq!(
             (e.kind, e.line),
             (IngestErrorKind::NonMonotonicTime, Some(7))
+        );
+    }
+
+    #[test]
+    fn tells_time_kinds_apart() {
+        assert_eq!(
+            TimeKind::from_numeric(1_732_780_800_000.0, false),
+            TimeKind::EpochMillis
+        );
+        assert_eq!(
+            TimeKind::from_numeric(1_732_780_800.0, false),
+            TimeKind::EpochSeconds
+        );
+        assert_eq!(TimeKind::from_numeric(12.5, true), TimeKind::RelativeMillis);
+        assert_eq!(
+            TimeKind::from_numeric(12.5, false),
+            TimeKind::RelativeSeconds
         );
     }
 
