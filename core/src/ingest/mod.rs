@@ -263,8 +263,15 @@ fn assemble(
                         let times = t.checker.values().unwrap_or_default();
                         let step_s = declared.map_or(verdict.typical_step_s, |r| r.period_s());
                         let rate = SampleRate::new(1.0 / step_s).map_err(rate_error)?;
-                        samples =
-                            interpolate_uniform(&samples, &times, t.checker.first(), spu, step_s);
+                        samples = interpolate_uniform(&samples, &times, t.checker.first(), spu, step_s)
+                            .ok_or_else(|| IngestError {
+                                message: format!(
+                                    "{}; too irregular to interpolate: the uniform grid would hold more \
+                                     than {MAX_GRID_PER_ROW} samples per row read",
+                                    irregular.message
+                                ),
+                                ..irregular.clone()
+                            })?;
                         warnings.push(Warning::new(
                             "irregular_timestamps_resampled",
                             format!(
@@ -345,19 +352,27 @@ fn assemble(
     })
 }
 
-/// Linear interpolation of irregularly stamped samples onto t_k = k·step (from the first stamp).
+/// A grid that needs more points than this per row read is a broken clock, not gaps to bridge.
+const MAX_GRID_PER_ROW: usize = 10;
+
+/// Linear interpolation of irregularly stamped samples onto t_k = k·step (from the first stamp);
+/// `None` when the grid would exceed [`MAX_GRID_PER_ROW`] points per row.
 fn interpolate_uniform(
     samples: &[Vec<f32>; 3],
     times: &[f64],
     first: f64,
     seconds_per_unit: f64,
     step_s: f64,
-) -> [Vec<f32>; 3] {
+) -> Option<[Vec<f32>; 3]> {
     let n = times.len().min(samples[0].len());
     let span_s = times
         .get(n.saturating_sub(1))
         .map_or(0.0, |t| (t - first) * seconds_per_unit);
-    let m = (span_s / step_s + 1e-9).floor().max(0.0) as usize + 1;
+    let points = (span_s / step_s + 1e-9).floor();
+    if !points.is_finite() || points > (MAX_GRID_PER_ROW * n.max(1)) as f64 {
+        return None;
+    }
+    let m = points.max(0.0) as usize + 1;
     let mut out: [Vec<f32>; 3] = [
         Vec::with_capacity(m),
         Vec::with_capacity(m),
@@ -386,7 +401,7 @@ fn interpolate_uniform(
             o.push((a + w * (b - a)) as f32);
         }
     }
-    out
+    Some(out)
 }
 
 #[cfg(test)]
@@ -415,8 +430,10 @@ mod tests {
     fn interpolation_fills_a_gap_on_the_line() {
         let times = [0.0, 1.0, 3.0, 4.0];
         let s = [vec![0.0, 1.0, 3.0, 4.0], vec![0.0; 4], vec![1.0; 4]];
-        let out = interpolate_uniform(&s, &times, 0.0, 1.0, 1.0);
+        let out = interpolate_uniform(&s, &times, 0.0, 1.0, 1.0).unwrap();
         assert_eq!(out[0], vec![0.0, 1.0, 2.0, 3.0, 4.0]);
         assert_eq!(out[2], vec![1.0; 5]);
+        // A 1e9 s hole in four rows is not bridged.
+        assert!(interpolate_uniform(&s, &[0.0, 1.0, 1e9, 1e9 + 1.0], 0.0, 1.0, 1.0).is_none());
     }
 }
