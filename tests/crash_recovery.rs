@@ -119,8 +119,10 @@ async fn sigkill_during_a_job_then_restart_finishes_it_once() {
     assert_eq!(last["status"], "done", "{last}");
     assert_eq!(last["attempts"], 2, "claimed once by each process");
     assert!(last["report"]["iso2631_5"]["s_ed_mpa"].as_f64().unwrap() > 0.0);
-    second.kill().unwrap();
-    second.wait().unwrap();
+    // SIGTERM: a graceful shutdown, exit status 0.
+    let term = Command::new("kill").args(["-TERM", &second.id().to_string()]).status().unwrap();
+    assert!(term.success());
+    assert!(second.wait().unwrap().success(), "graceful shutdown exits 0");
 
     let store = spinedose::store::Store::open(dir.path()).await.unwrap();
     assert_eq!(
