@@ -4,11 +4,11 @@
 #  2. GET /api/v1/assessments/{id} of a done (cached) assessment: throughput and latency percentiles at
 #     64 concurrent connections for 10 s, with examples/loadgen.rs.
 # Targets: p99 < 20 ms, ≥ 5 000 req/s, ingest ≥ 80 MB/s.
-# Usage: scripts/bench-load.sh   (env: CONNECTIONS=64 SECONDS=10 CSV_MB=100)
+# Usage: scripts/bench-load.sh   (env: CONNECTIONS=64 DURATION_S=10 CSV_MB=100)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CONNECTIONS="${CONNECTIONS:-64}"
-SECONDS_RUN="${SECONDS:-10}"
+SECONDS_RUN="${DURATION_S:-10}"
 CSV_MB="${CSV_MB:-100}"
 TARGET="${CARGO_TARGET_DIR:-target}"
 

@@ -74,7 +74,7 @@ pub struct AssessmentView {
     pub request: serde_json::Value,
     /// The report when status is done (the same object `spinedose analyze` prints).
     #[schema(value_type = Option<spinedose_core::report::Report>)]
-    pub report: Option<serde_json::Value>,
+    pub report: Option<Box<serde_json::value::RawValue>>,
     /// Why the assessment failed.
     pub error: Option<Problem>,
 }
@@ -99,8 +99,7 @@ fn view(row: AssessmentRow) -> Result<AssessmentView, ApiError> {
         request: parse(&row.request).map_err(|e| ApiError::Internal(e.to_string()))?,
         report: row
             .report
-            .as_deref()
-            .map(parse)
+            .map(serde_json::value::RawValue::from_string)
             .transpose()
             .map_err(|e| ApiError::Internal(e.to_string()))?,
         error: row
