@@ -16,22 +16,38 @@ fn keys(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
 async fn create_prints_the_key_alone_and_revoke_disables_it() {
     let dir = tempfile::tempdir().unwrap();
     let out = keys(dir.path(), &["create", "--tenant", "acme"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8(out.stdout).unwrap();
     let key = stdout.trim_end_matches('\n');
-    assert!(!key.contains(char::is_whitespace), "only the key on stdout: {stdout:?}");
+    assert!(
+        !key.contains(char::is_whitespace),
+        "only the key on stdout: {stdout:?}"
+    );
     assert!(key.starts_with("sd_") && key.len() == 3 + 64);
 
     let store = spinedose::store::Store::open(dir.path()).await.unwrap();
-    assert_eq!(store.tenant_for_key(key).await.unwrap().as_deref(), Some("acme"));
+    assert_eq!(
+        store.tenant_for_key(key).await.unwrap().as_deref(),
+        Some("acme")
+    );
     store.close().await;
 
     let list = String::from_utf8(keys(dir.path(), &["list"]).stdout).unwrap();
-    let line = list.lines().find(|l| l.contains("\tacme\t")).expect("listed");
+    let line = list
+        .lines()
+        .find(|l| l.contains("\tacme\t"))
+        .expect("listed");
     assert!(!list.contains(key), "the list never shows a key");
     let id = line.split('\t').next().unwrap();
     assert!(keys(dir.path(), &["revoke", id]).status.success());
-    assert!(!keys(dir.path(), &["revoke", id]).status.success(), "already revoked");
+    assert!(
+        !keys(dir.path(), &["revoke", id]).status.success(),
+        "already revoked"
+    );
 
     let store = spinedose::store::Store::open(dir.path()).await.unwrap();
     assert_eq!(store.tenant_for_key(key).await.unwrap(), None);

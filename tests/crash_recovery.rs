@@ -120,9 +120,15 @@ async fn sigkill_during_a_job_then_restart_finishes_it_once() {
     assert_eq!(last["attempts"], 2, "claimed once by each process");
     assert!(last["report"]["iso2631_5"]["s_ed_mpa"].as_f64().unwrap() > 0.0);
     // SIGTERM: a graceful shutdown, exit status 0.
-    let term = Command::new("kill").args(["-TERM", &second.id().to_string()]).status().unwrap();
+    let term = Command::new("kill")
+        .args(["-TERM", &second.id().to_string()])
+        .status()
+        .unwrap();
     assert!(term.success());
-    assert!(second.wait().unwrap().success(), "graceful shutdown exits 0");
+    assert!(
+        second.wait().unwrap().success(),
+        "graceful shutdown exits 0"
+    );
 
     let store = spinedose::store::Store::open(dir.path()).await.unwrap();
     assert_eq!(
