@@ -1549,7 +1549,7 @@ components:
         warnings:
           type: array
           items:
-            $ref: '#/components/schemas/Warning'
+            type: object
     SpineReport:
       type: object
       description: The report's `spine` section.
