@@ -851,12 +851,6 @@ components:
       enum:
       - mean
       - none
-    GravityRemovalName:
-      type: string
-      description: How gravity/DC is removed before the assessment (`mean` by default, as the CLI).
-      enum:
-      - mean
-      - none
     HealthGuidance:
       type: object
       description: Where the daily values sit against the ISO 2631-1 Annex B caution zone (guidance, not a limit).
@@ -1176,7 +1170,7 @@ components:
         exposure:
           $ref: '#/components/schemas/ExposureBody'
         gravity_removal:
-          $ref: '#/components/schemas/GravityRemovalName'
+          $ref: '#/components/schemas/GravityRemoval'
         recording_id:
           type: string
         subject:

@@ -55,15 +55,6 @@ impl DecodeFailure {
     }
 }
 
-/// How gravity/DC is removed before the assessment (`mean` by default, as the CLI).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum GravityRemovalName {
-    #[default]
-    Mean,
-    None,
-}
-
 /// What an assessment was asked to compute (stored with the job; inputs validated at submission).
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct AssessRequest {
@@ -72,7 +63,7 @@ pub struct AssessRequest {
     #[serde(default)]
     pub subject: SubjectInput,
     #[serde(default)]
-    pub gravity_removal: GravityRemovalName,
+    pub gravity_removal: GravityRemoval,
 }
 
 /// Model time series names (the CLI's `--series` columns without unit suffix).
@@ -178,10 +169,7 @@ pub fn assess(
         .parse(&exposure)
         .map_err(|e| AssessFailure(e.to_string()))?;
     let mut options = AssessmentOptions::new(exposure, subject);
-    options.gravity_removal = match request.gravity_removal {
-        GravityRemovalName::Mean => GravityRemoval::Mean,
-        GravityRemovalName::None => GravityRemoval::None,
-    };
+    options.gravity_removal = request.gravity_removal;
     options.keep_series = true;
     let Assessment { report, series } =
         assessment::assess(recording, source_warnings, &options, progress)

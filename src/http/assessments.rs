@@ -5,7 +5,7 @@
 use super::auth::Tenant;
 use super::error::{ApiError, Problem, ResultExt};
 use super::{ApiContext, Page};
-use crate::pipeline::{AssessRequest, GravityRemovalName, SERIES_SIGNALS};
+use crate::pipeline::{AssessRequest, SERIES_SIGNALS};
 use crate::series::{SeriesPoints, decimate};
 use crate::store::assessments::{AssessmentFilter, AssessmentRow, Enqueue};
 use axum::Json;
@@ -13,6 +13,7 @@ use axum::extract::{Path, Query, State};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
+use spinedose_core::condition::GravityRemoval;
 use spinedose_core::{ExposureInput, SubjectInput};
 use utoipa::{IntoParams, ToSchema};
 
@@ -45,7 +46,7 @@ pub struct NewAssessment {
     #[serde(default)]
     pub subject: SubjectBody,
     #[serde(default)]
-    pub gravity_removal: GravityRemovalName,
+    pub gravity_removal: GravityRemoval,
 }
 
 /// Job state.
