@@ -143,8 +143,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         decoded.source.warnings,
         &options,
         &mut |_| {},
-    )
-    .map_err(|e| usage(format!("{name}: {e}")))?;
+    );
 
     if let (Some(path), Some(series)) = (&args.series, &assessment.series) {
         crate::series_csv::write_file(path, series).map_err(|e| Failure {

@@ -172,8 +172,7 @@ pub fn assess(
     options.gravity_removal = request.gravity_removal;
     options.keep_series = true;
     let Assessment { report, series } =
-        assessment::assess(recording, source_warnings, &options, progress)
-            .map_err(|e| AssessFailure(e.to_string()))?;
+        assessment::assess(recording, source_warnings, &options, progress);
     let report =
         serde_json::to_value(&report).map_err(|e| AssessFailure(format!("report: {e}")))?;
     let series = series

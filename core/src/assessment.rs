@@ -57,19 +57,16 @@ pub struct Assessment {
     pub series: Option<Series>,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum AssessmentError {
-    #[error("spine model: {0}")]
-    Spine(#[from] spine::SpineError),
-}
-
 /// Runs every stage; `progress` receives the completed fraction (0..=1) after each stage.
+///
+/// Infallible by design: the inputs are parsed types, and a stage that cannot run for this recording
+/// yields a `null` section and a warning rather than failing the others.
 pub fn assess(
     recording: Recording,
     source_warnings: Vec<Warning>,
     options: &AssessmentOptions,
     progress: &mut dyn FnMut(f64),
-) -> Result<Assessment, AssessmentError> {
+) -> Assessment {
     let mut warnings = source_warnings;
     warnings.extend(condition::detect_clipping(&recording));
     let conditioned = condition::condition(recording, options.gravity_removal);
@@ -157,7 +154,7 @@ pub fn assess(
         spine: spine_report,
         irf: Some(irf),
     };
-    Ok(Assessment { report, series })
+    Assessment { report, series }
 }
 
 /// Below this rate the bilinear weightings lose accuracy near 80 Hz (Wk −3.4 % at 400 Hz, −55 % at 256 Hz),

@@ -56,9 +56,7 @@ fn options(removal: GravityRemoval) -> AssessmentOptions {
 }
 
 fn report(rec: Recording, removal: GravityRemoval) -> Report {
-    assess(rec, vec![], &options(removal), &mut |_| {})
-        .unwrap()
-        .report
+    assess(rec, vec![], &options(removal), &mut |_| {}).report
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -189,8 +187,7 @@ fn progress_reaches_one_and_never_goes_back() {
         vec![],
         &options(GravityRemoval::Mean),
         &mut |p| seen.push(p),
-    )
-    .unwrap();
+    );
     assert_eq!(seen.last(), Some(&1.0));
     assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
 }
@@ -236,14 +233,13 @@ fn a_stage_that_cannot_run_is_null_with_a_warning_not_an_error() {
 fn keeping_the_series_does_not_change_the_report() {
     let mut with = options(GravityRemoval::Mean);
     with.keep_series = true;
-    let a = assess(recording(1000.0, 0.0), vec![], &with, &mut |_| {}).unwrap();
+    let a = assess(recording(1000.0, 0.0), vec![], &with, &mut |_| {});
     let b = assess(
         recording(1000.0, 0.0),
         vec![],
         &options(GravityRemoval::Mean),
         &mut |_| {},
-    )
-    .unwrap();
+    );
     assert!(a.series.is_some() && b.series.is_none());
     assert_eq!(a.report, b.report);
 }
