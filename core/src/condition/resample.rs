@@ -14,13 +14,17 @@
 //! error). Beyond the ends the signal is held at its first/last value so a DC offset leaves no edge
 //! transient.
 //!
-//! Inner products run in f32 with 16 partial sums, which the compiler vectorises: the output is stored as
-//! f32, and the accumulated rounding (a few ε_f32 relative to Σ|h x|) is at that storage precision,
-//! while f64 accumulation would halve the vector width on the 8-hour path (budget: 28.8 M samples × 3
-//! axes well under 0.5 s). An AVX2 + FMA build of the same loop, dispatched at run time, measured only
-//! 7 % faster on the development machine, not worth an `unsafe` call.
+//! Inner products run in f32 on explicit 8-lane vectors (`wide::f32x8`: one AVX register, or two SSE2
+//! ones on the baseline x86-64 target), the three axes in one pass over each phase row: the output is
+//! stored as f32, and the accumulated rounding (a few ε_f32 relative to Σ|h x|) is at that storage
+//! precision, while f64 accumulation would halve the vector width. Measured (criterion, contended 2-core
+//! dev VM, 8 h at 1000 → 160 Hz, three axes): 723 ms with a scalar loop left to LLVM's SLP vectoriser
+//! (which produced 2-lane loads), 885 ms for the three-axis loop left to it, 361 ms with f32x8; the
+//! 10-minute 7161.45833 Hz record 185 → 133 ms. An AVX2 + FMA build dispatched at run time (measured on
+//! the scalar loop) gained only 7 %, not worth an `unsafe` call.
 
 use crate::{Recording, SampleRate, Xyz};
+use wide::f32x8;
 
 const PASS_FRACTION: f64 = 0.36;
 const STOP_FRACTION: f64 = 0.5;
@@ -165,63 +169,70 @@ impl Bank {
     }
 }
 
-/// Partial sums per dot product: enough independent add chains to hide their latency (16 measured
-/// ~15 % less CPU time than 32 on the 8-hour path).
-const ACC: usize = 16;
-
-/// Σ a_i b_i over equal-length slices whose length is a multiple of [`LANES`].
+/// Σ h_i x_i, Σ h_i y_i, Σ h_i z_i over equal-length slices whose length is a multiple of [`LANES`]: one
+/// pass over the phase row serves the three axes, so each coefficient is loaded once for three products.
+/// Explicit 8-lane vectors: left to itself, LLVM's SLP vectoriser turned this loop into 2-lane `movsd`
+/// loads, shuffles and register spills.
 #[inline(always)]
-fn dot(a: &[f32], b: &[f32]) -> f32 {
-    let mut acc = [0f32; ACC];
-    let wide = a.len() / ACC * ACC;
-    let (a_wide, a_rest) = a.split_at(wide.min(a.len()));
-    let (b_wide, b_rest) = b.split_at(wide.min(b.len()));
-    for (x, h) in a_wide.chunks_exact(ACC).zip(b_wide.chunks_exact(ACC)) {
-        for i in 0..ACC {
-            acc[i] += x[i] * h[i];
-        }
+fn dot3(h: &[f32], x: &[f32], y: &[f32], z: &[f32]) -> [f32; 3] {
+    let mut acc = [f32x8::ZERO; 3];
+    let (h, x, y, z) = (
+        h.as_chunks::<LANES>().0,
+        x.as_chunks::<LANES>().0,
+        y.as_chunks::<LANES>().0,
+        z.as_chunks::<LANES>().0,
+    );
+    for (((h, x), y), z) in h.iter().zip(x).zip(y).zip(z) {
+        let h = f32x8::new(*h);
+        acc[0] += f32x8::new(*x) * h;
+        acc[1] += f32x8::new(*y) * h;
+        acc[2] += f32x8::new(*z) * h;
     }
-    for (x, h) in a_rest.chunks_exact(LANES).zip(b_rest.chunks_exact(LANES)) {
-        for i in 0..LANES {
-            acc[i] += x[i] * h[i];
-        }
-    }
-    // Tree reduction: a serial sum of all partials would be one long dependency chain per output.
-    let mut lanes = [0f32; LANES];
-    for (i, l) in lanes.iter_mut().enumerate() {
-        *l = acc.iter().skip(i).step_by(LANES).sum();
-    }
-    ((lanes[0] + lanes[4]) + (lanes[2] + lanes[6]))
-        + ((lanes[1] + lanes[5]) + (lanes[3] + lanes[7]))
+    acc.map(f32x8::reduce_add)
 }
 
-fn resample_axis(bank: &Bank, input: &[f32], out_len: usize) -> Vec<f32> {
-    let mut out = Vec::with_capacity(out_len);
-    let mut window = vec![0f32; bank.width];
-    let last = input.last().copied().unwrap_or(0.0);
+/// The `width` inputs starting at `start` (which may lie before 0 or past the end), edges held.
+fn held_window(input: &[f32], start: isize, window: &mut [f32]) {
     let first = input.first().copied().unwrap_or(0.0);
+    let last = input.last().copied().unwrap_or(0.0);
+    for (j, w) in window.iter_mut().enumerate() {
+        let idx = start + j as isize;
+        *w = if idx < 0 {
+            first
+        } else {
+            input.get(idx as usize).copied().unwrap_or(last)
+        };
+    }
+}
+
+fn resample_xyz(bank: &Bank, input: Xyz<&[f32]>, out_len: usize) -> Xyz<Vec<f32>> {
+    let mut out = Xyz::from_fn(|_| Vec::with_capacity(out_len));
+    let mut window = Xyz::from_fn(|_| vec![0f32; bank.width]);
+    let w = bank.width;
     for (n0, p) in bank.positions().take(out_len) {
-        let row = bank
-            .table
-            .get(p * bank.width..(p + 1) * bank.width)
-            .unwrap_or_default();
+        let row = bank.table.get(p * w..(p + 1) * w).unwrap_or_default();
         let start = (n0 + 1).checked_sub(bank.half);
-        let y = match start.and_then(|s| input.get(s..s + bank.width)) {
-            Some(slice) => dot(slice, row),
+        let slices = start.and_then(|s| {
+            Some((
+                input.x.get(s..s + w)?,
+                input.y.get(s..s + w)?,
+                input.z.get(s..s + w)?,
+            ))
+        });
+        let ys = match slices {
+            Some((x, y, z)) => dot3(row, x, y, z),
             None => {
                 // Near the ends: hold the edge values.
-                for (j, w) in window.iter_mut().enumerate() {
-                    let idx = (n0 + 1 + j) as isize - bank.half as isize;
-                    *w = if idx < 0 {
-                        first
-                    } else {
-                        input.get(idx as usize).copied().unwrap_or(last)
-                    };
-                }
-                dot(&window, row)
+                let s = (n0 + 1) as isize - bank.half as isize;
+                held_window(input.x, s, &mut window.x);
+                held_window(input.y, s, &mut window.y);
+                held_window(input.z, s, &mut window.z);
+                dot3(row, &window.x, &window.y, &window.z)
             }
         };
-        out.push(y.clamp(f32::MIN, f32::MAX));
+        for (o, y) in [&mut out.x, &mut out.y, &mut out.z].into_iter().zip(ys) {
+            o.push(y.clamp(f32::MIN, f32::MAX));
+        }
     }
     out
 }
@@ -238,8 +249,7 @@ pub fn resample(recording: &Recording, target: SampleRate) -> Recording {
     let bank = Bank::new(f_in, f_out);
     let n = recording.len();
     let out_len = (((n - 1) as f64) * f_out / f_in + 1e-9).floor() as usize + 1;
-    let axes: Xyz<Vec<f32>> =
-        Xyz::from_fn(|axis| resample_axis(&bank, recording.axis(axis), out_len));
+    let axes = resample_xyz(&bank, Xyz::from_fn(|axis| recording.axis(axis)), out_len);
     match Recording::new(target, axes.x, axes.y, axes.z) {
         Ok(r) => r,
         // Unreachable: three equal non-empty lengths of finite (clamped) values.
