@@ -53,6 +53,8 @@ struct Layout {
     time: Option<TimeColumn>,
     /// A time column holding numbers (not ISO 8601 text): the hot path.
     numeric_time: bool,
+    /// Set for the common `t,x,y,z` shape: the axis each of columns 1–3 feeds.
+    fast_axes: Option<[usize; 3]>,
 }
 
 struct State<'o> {
@@ -267,8 +269,17 @@ impl State<'_> {
         let last_used = roles.iter().rposition(|r| *r != Role::Skip).unwrap_or(0);
         roles.truncate(last_used + 1);
         let numeric_time = time.as_ref().is_some_and(|t| t.kind != TimeKind::Iso8601);
+        let fast_axes = match roles.as_slice() {
+            [Role::Time, Role::Accel(a), Role::Accel(b), Role::Accel(c)]
+                if numeric_time && expected_fields == 4 =>
+            {
+                Some([*a, *b, *c])
+            }
+            _ => None,
+        };
         Ok(Layout {
             numeric_time,
+            fast_axes,
             sep,
             decimal_comma,
             roles,
@@ -428,6 +439,18 @@ fn parse_row(
     line_no: u64,
     row: u64,
 ) -> Result<(), IngestError> {
+    // The first rows also measure the time resolution: general path.
+    if row > 1000
+        && let Some(result) = fast_row(layout, samples, line, padded, line_no)
+    {
+        return result;
+    }
+    // A quote anywhere sends the whole row to the quoting rules up front: found only at a later cell,
+    // the row's time would already have been pushed, and the quoted path would push it again (a bogus
+    // "duplicate timestamp").
+    if memchr::memchr(b'"', line).is_some() {
+        return parse_quoted_row(layout, samples, line, line_no, row);
+    }
     let sep = layout.sep;
     let mut pos = 0usize;
     let mut accel = [0f32; 3];
@@ -503,6 +526,55 @@ fn parse_row(
         s.push(v);
     }
     Ok(())
+}
+
+/// The common shape, `t,x,y,z` with plain decimals and nothing else in the cells, in one pass with
+/// [`number::parse_fixed`]. `None` (any other text, a non-finite sample) hands the row to the general
+/// path before anything is recorded, so its errors and their locations are the ones users see; the
+/// values are bit-identical to the general path's, so the time check here reports what it would.
+#[inline(always)]
+fn fast_row(
+    layout: &mut Layout,
+    samples: &mut [Vec<f32>; 3],
+    line: &[u8],
+    padded: &[u8],
+    line_no: u64,
+) -> Option<Result<(), IngestError>> {
+    let axes = layout.fast_axes?;
+    let sep = layout.sep;
+    let decimal = if layout.decimal_comma { b',' } else { b'.' };
+    // `padded` continues past the line with a line break, which ends a digit run and is neither a
+    // separator nor a decimal mark: no field can run into the next line.
+    let (t, mut end) = number::parse_fixed(padded, decimal)?;
+    let mut accel = [0f64; 3];
+    for a in &mut accel {
+        if *padded.get(end)? != sep {
+            return None;
+        }
+        let (v, used) = number::parse_fixed(padded.get(end + 1..)?, decimal)?;
+        *a = v;
+        end += 1 + used;
+    }
+    if end != line.len() {
+        return None;
+    }
+    let scale = layout.scale;
+    let accel = accel.map(|v| (v * scale) as f32);
+    if !accel.iter().all(|s| s.is_finite()) {
+        return None;
+    }
+    let time = layout.time.as_mut()?;
+    if time.first_value.is_none() {
+        time.first_value = Some(t);
+    }
+    let name = layout.names.first().map(String::as_str).unwrap_or("t");
+    Some(time.checker.push(t, line_no, name, 1).map(|()| {
+        for (axis, v) in axes.into_iter().zip(accel) {
+            if let Some(s) = samples.get_mut(axis) {
+                s.push(v);
+            }
+        }
+    }))
 }
 
 #[cold]
@@ -685,4 +757,88 @@ fn parse_quoted_row(
         s.push(v);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{IngestOptions, decode};
+    use crate::Axis;
+
+    /// 3000 rows of `t,x,y,z`; `sep` joins the cells (", " keeps every row off the fast path).
+    fn table(sep: &str, fault: Option<(usize, usize, &str)>) -> String {
+        let mut out = String::from("t,x,y,z\n");
+        for i in 0..3000 {
+            let t = format!("{:.3}", i as f64 / 1000.0);
+            let v = |k: f64| {
+                format!(
+                    "{:.6}",
+                    (k * i as f64).sin() * if k > 0.2 { -1.0 } else { 1.0 }
+                )
+            };
+            let mut cells = [t, v(0.1), v(0.3), v(0.7)];
+            if let Some((row, col, text)) = fault
+                && row == i
+                && let Some(c) = cells.get_mut(col)
+            {
+                *c = text.to_string();
+            }
+            out.push_str(&cells.join(sep));
+            out.push('\n');
+        }
+        out
+    }
+
+    fn options() -> IngestOptions {
+        IngestOptions {
+            file_name: Some("t.csv".into()),
+            ..IngestOptions::default()
+        }
+    }
+
+    #[test]
+    fn fast_rows_decode_as_the_general_path_does() {
+        let fast = decode(table(",", None).as_bytes(), &options()).unwrap();
+        let general = decode(table(", ", None).as_bytes(), &options()).unwrap();
+        assert_eq!(fast.recording, general.recording);
+        assert_eq!(fast.recording.len(), 3000);
+        // Row 2500 (line 2502), z = −sin(0.7 · 2500) printed with 6 decimals, against the text.
+        let z: f64 = format!("{:.6}", -(0.7f64 * 2500.0).sin()).parse().unwrap();
+        assert_eq!(fast.recording.axis(Axis::Z)[2500], z as f32);
+    }
+
+    #[test]
+    fn faults_past_the_first_rows_keep_their_located_errors() {
+        // (column index, cell text, expected 1-based column of the error).
+        for (col, text, column) in [
+            (0, "2.499", 1),
+            (0, "2.498", 1),
+            (2, "abc", 3),
+            (3, "", 4),
+            (1, "1e999", 2),
+            (0, "t", 1),
+        ] {
+            let fast = decode(table(",", Some((2500, col, text))).as_bytes(), &options());
+            let general = decode(table(", ", Some((2500, col, text))).as_bytes(), &options());
+            let (Err(f), Err(g)) = (fast, general) else {
+                panic!("{text:?} in column {column} was accepted");
+            };
+            assert_eq!(
+                (f.line, f.column),
+                (Some(2502), Some(column)),
+                "{text:?}: {f}"
+            );
+            assert_eq!(
+                (f.kind, &f.field),
+                (g.kind, &g.field),
+                "{text:?}: {f} vs {g}"
+            );
+        }
+        // A quoted cell is not an error: the general path reads it.
+        let quoted = decode(
+            table(",", Some((2500, 2, "\"0.5\""))).as_bytes(),
+            &options(),
+        )
+        .unwrap();
+        assert_eq!(quoted.recording.axis(Axis::Y)[2500], 0.5);
+    }
 }

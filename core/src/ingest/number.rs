@@ -40,10 +40,7 @@ fn digits(s: &[u8], mut i: usize, m: &mut u64, count: &mut usize) -> usize {
     loop {
         let word = load8(s, i);
         let sub = word.wrapping_sub(0x3030_3030_3030_3030);
-        // High bit set in each byte that is below b'0' or above b'9'. Carries and borrows only travel
-        // upwards from a flagged byte, so the lowest flagged byte is exact.
-        let flags = (sub | word.wrapping_add(0x4646_4646_4646_4646)) & 0x8080_8080_8080_8080;
-        let n = (flags.trailing_zeros() / 8) as usize;
+        let n = (non_digits(word).trailing_zeros() / 8) as usize;
         if n == 0 {
             return i;
         }
@@ -53,11 +50,7 @@ fn digits(s: &[u8], mut i: usize, m: &mut u64, count: &mut usize) -> usize {
         } else {
             sub << (8 * (8 - n as u32))
         };
-        let v = v.wrapping_mul(10).wrapping_add(v >> 8);
-        let v = ((v & 0x0000_00FF_0000_00FF)
-            .wrapping_mul(0x000F_4240_0000_0064)
-            .wrapping_add(((v >> 16) & 0x0000_00FF_0000_00FF).wrapping_mul(0x0000_2710_0000_0001)))
-            >> 32;
+        let v = swar_value(v);
         *m = m.wrapping_mul(POW10_U64[n]).wrapping_add(v);
         *count += n;
         i += n;
@@ -65,6 +58,61 @@ fn digits(s: &[u8], mut i: usize, m: &mut u64, count: &mut usize) -> usize {
             return i;
         }
     }
+}
+
+/// Non-digit flags of a little-endian 8-byte word: the high bit of each byte below b'0' or above b'9'.
+/// Carries and borrows only travel upwards from a flagged byte, so the lowest flagged byte is exact.
+#[inline(always)]
+fn non_digits(word: u64) -> u64 {
+    let sub = word.wrapping_sub(0x3030_3030_3030_3030);
+    (sub | word.wrapping_add(0x4646_4646_4646_4646)) & 0x8080_8080_8080_8080
+}
+
+/// The value of eight digit values (bytes 0–9, most significant first in memory).
+#[inline(always)]
+fn swar_value(v: u64) -> u64 {
+    let v = v.wrapping_mul(10).wrapping_add(v >> 8);
+    ((v & 0x0000_00FF_0000_00FF)
+        .wrapping_mul(0x000F_4240_0000_0064)
+        .wrapping_add(((v >> 16) & 0x0000_00FF_0000_00FF).wrapping_mul(0x0000_2710_0000_0001)))
+        >> 32
+}
+
+/// A run of 1–7 digits at `s[i..]` that ends inside the same 8-byte word: its value and length.
+#[inline(always)]
+fn short_run(s: &[u8], i: usize) -> Option<(u64, usize)> {
+    let word = u64::from_le_bytes(*s.get(i..)?.first_chunk::<8>()?);
+    let n = (non_digits(word).trailing_zeros() / 8) as usize;
+    if n == 0 || n == 8 {
+        return None;
+    }
+    let sub = word.wrapping_sub(0x3030_3030_3030_3030);
+    Some((swar_value(sub << (8 * (8 - n as u32))), n))
+}
+
+/// The shape data loggers print, `[-+]d.d` with 1–7 digits either side of the mark and at least 8
+/// readable bytes after each digit run (the line slack): two word loads, no loop. It does not look past
+/// the digits: the caller checks that a separator follows (an exponent `e` would extend the number).
+/// Then it is bit-identical to [`parse_partial`] (same mantissa, same scaling); `None` means "use
+/// [`parse_partial`]", not "not a number".
+#[inline(always)]
+pub fn parse_fixed(s: &[u8], decimal: u8) -> Option<(f64, usize)> {
+    let first = *s.first()?;
+    let neg = first == b'-';
+    let start = usize::from(neg | (first == b'+'));
+    let (int, n_int) = short_run(s, start)?;
+    let mark = start + n_int;
+    if *s.get(mark)? != decimal {
+        return None;
+    }
+    let (frac, n_frac) = short_run(s, mark + 1)?;
+    // < 10^14 < 2^53: exact as a double.
+    let m = int * POW10_U64.get(n_frac)? + frac;
+    let v = m as f64 * *INV_POW10.get(n_frac)?;
+    Some((
+        f64::from_bits(v.to_bits() | (u64::from(neg) << 63)),
+        mark + 1 + n_frac,
+    ))
 }
 
 const POW10_U64: [u64; 9] = [
@@ -166,6 +214,24 @@ mod tests {
                 (a, b) => assert_eq!(a.is_some(), b.is_some(), "{c}"),
             }
         }
+        // The fixed-shape parser agrees bit for bit where it accepts, and declines the rest.
+        for c in cases
+            .iter()
+            .chain(&["-12.5", "+0.000001", "1234567.1234567", "-0.000000"])
+        {
+            let padded = format!("{c}\n.......");
+            if let Some((v, n)) = parse_fixed(padded.as_bytes(), b'.')
+                && !matches!(padded.as_bytes()[n], b'e' | b'E')
+            {
+                let (w, m) = parse_partial(c.as_bytes(), b'.').unwrap();
+                assert_eq!((v.to_bits(), n), (w.to_bits(), m), "{c}");
+            }
+        }
+        assert_eq!(parse_fixed(b"-12.5,1.0\n.......", b'.'), Some((-12.5, 5)));
+        assert_eq!(parse_fixed(b"2.5E+2,1\n.......", b'.'), Some((2.5, 3)));
+        assert_eq!(parse_fixed(b"12345678.5\n.......", b'.'), None);
+        assert_eq!(parse_fixed(b"17.\n.......", b'.'), None);
+        assert_eq!(parse_fixed(b"1.5", b'.'), None);
         assert_eq!(parse_partial(b"0,25;1", b','), Some((0.25, 4)));
         assert_eq!(parse_partial(b"-1,5e1;", b','), Some((-15.0, 6)));
         assert_eq!(parse_partial(b"abc", b'.'), None);
