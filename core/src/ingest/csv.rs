@@ -144,6 +144,14 @@ fn looks_like_data(fields: &[Vec<u8>], sep: u8) -> bool {
 impl State<'_> {
     fn line(&mut self, line_no: u64, line: &[u8], padded: &[u8]) -> Result<(), IngestError> {
         if let Some(layout) = &mut self.layout {
+            // Hottest path: a plain row after the first 1000 (which also measure the time resolution).
+            // Comment and blank lines never pass it.
+            if self.rows >= 1000
+                && let Some(result) = fast_row(layout, &mut self.samples, line, padded, line_no)
+            {
+                self.rows += 1;
+                return result;
+            }
             // Hot path: data rows.
             if line.first() == Some(&b'#') || is_blank(line) {
                 return Ok(());
@@ -439,12 +447,6 @@ fn parse_row(
     line_no: u64,
     row: u64,
 ) -> Result<(), IngestError> {
-    // The first rows also measure the time resolution: general path.
-    if row > 1000
-        && let Some(result) = fast_row(layout, samples, line, padded, line_no)
-    {
-        return result;
-    }
     // A quote anywhere sends the whole row to the quoting rules up front: found only at a later cell,
     // the row's time would already have been pushed, and the quoted path would push it again (a bogus
     // "duplicate timestamp").

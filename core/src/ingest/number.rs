@@ -106,9 +106,10 @@ pub fn parse_fixed(s: &[u8], decimal: u8) -> Option<(f64, usize)> {
         return None;
     }
     let (frac, n_frac) = short_run(s, mark + 1)?;
-    // < 10^14 < 2^53: exact as a double.
+    // < 10^14 < 2^53: exact as a double. Converted through i64, one instruction on x86-64, where a u64
+    // conversion is a branchy sequence.
     let m = int * POW10_U64.get(n_frac)? + frac;
-    let v = m as f64 * *INV_POW10.get(n_frac)?;
+    let v = m as i64 as f64 * *INV_POW10.get(n_frac)?;
     Some((
         f64::from_bits(v.to_bits() | (u64::from(neg) << 63)),
         mark + 1 + n_frac,
@@ -151,9 +152,9 @@ pub fn parse_partial(s: &[u8], decimal: u8) -> Option<(f64, usize)> {
         return slow(s, decimal);
     }
     let v = if frac_digits == 0 {
-        m as f64
+        m as i64 as f64
     } else {
-        m as f64 * *INV_POW10.get(frac_digits)?
+        m as i64 as f64 * *INV_POW10.get(frac_digits)?
     };
     Some((f64::from_bits(v.to_bits() | (u64::from(neg) << 63)), i))
 }

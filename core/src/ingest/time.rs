@@ -180,7 +180,7 @@ impl TimeChecker {
     }
 
     /// Adds the time `t` of the row at physical line `line`; duplicates and backward steps fail at once.
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, t: f64, line: u64, field: &str, column: u64) -> Result<(), IngestError> {
         // Hot path: a step in the same histogram bin as the previous one.
         if self.kept.is_none() && self.n >= 2 {
