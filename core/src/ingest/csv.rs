@@ -4,11 +4,16 @@
 //! a SWAR decimal parser that also finds where each field ends, see `number.rs`), so locating an error
 //! (physical line, field, column name) costs nothing on the good path and nothing but the f32 samples
 //! grows with the file. The `csv` crate reads the header and any quoted row, where quoting rules matter
-//! and speed does not. Measured (CPU time, 72 MB `t,x,y,z` file, contended 2-core dev VM): this path with
-//! every check 245 MB/s; `csv::ByteRecord` + fast-float2 with no checks at all 230 MB/s; the bare SWAR
-//! parse of the same fields 430 MB/s, so the per-row bookkeeping is what keeps it below the 400 MB/s
-//! target (see the final report of issue 2). Only the decoded f32 samples grow with the file (plus the
-//! timestamps, and only when interpolation of irregular stamps was asked for).
+//! and speed does not. After the first 1000 rows, a plain `t,x,y,z` row (1–7 digits either side of the
+//! mark, nothing else in the cells) takes `fast_row`: four `number::parse_fixed` calls and the time check,
+//! no per-column dispatch; anything else falls back, before anything is recorded, to the general path,
+//! whose errors are the ones users see. Measured (contended 2-core dev VM, same session): 8-hour 1 kHz
+//! file (1.18 GB), CPU user time 4.79 → 3.13 s (247 → 378 MB/s; with system time 234 → 346 MB/s), wall
+//! 5.5 → 3.7 s, peak RSS 333 MiB both (≈ 1.0× the decoded f32 samples); criterion 20-minute table
+//! 207 → 306 MiB/s wall; `csv::ByteRecord` + fast-float2 with no checks at all ~230 MB/s. The 400 MB/s
+//! target is close but not met on this machine: what is left is spread over line splitting (memchr,
+//! 7 %), the time histogram and the three sample pushes. Only the decoded f32 samples grow with the
+//! file (plus the timestamps, and only when interpolation of irregular stamps was asked for).
 
 use super::columns::{HeaderLayout, layout_from_header};
 use super::error::{IngestError, IngestErrorKind};

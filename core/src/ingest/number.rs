@@ -5,7 +5,8 @@
 //! product with the rounded 10^−d is within one ulp of the correctly rounded m / 10^d (relative error
 //! ≤ 2⁻⁵², a billion times below the f32 the samples are stored in); it replaces a division whose latency
 //! was a third of the parse time on the 8-hour file. Anything else (exponents, long mantissas, `inf`,
-//! `nan`) goes to fast-float2.
+//! `nan`) goes to fast-float2. [`parse_fixed`] is the loop-free variant for the shape loggers print
+//! (1–7 digits either side of the mark), used by the CSV fast path.
 
 const INV_POW10: [f64; 23] = [
     1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14,
