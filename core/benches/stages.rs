@@ -23,10 +23,7 @@ fn axis(n: usize, tones: &[(f64, f64)], jolt_ms2: f64) -> Vec<f32> {
     (0..n)
         .map(|i| {
             let t = i as f64 / FS_HZ;
-            let mut a: f64 = tones
-                .iter()
-                .map(|&(f, amp)| amp * (2.0 * PI * f * t).sin())
-                .sum();
+            let mut a: f64 = tones.iter().map(|&(f, amp)| amp * (2.0 * PI * f * t).sin()).sum();
             let k = i % jolt_every;
             if k < jolt_len {
                 a += jolt_ms2 * (PI * k as f64 / jolt_len as f64).sin();
@@ -53,9 +50,7 @@ fn bench(c: &mut Criterion) {
     let subject = Subject::new(None, None, &exposure).expect("defaults are valid");
     let at_160 = SampleRate::new(iso2631_5::MODEL_RATE_HZ).expect("160 Hz is a valid rate");
     let mut group = c.benchmark_group("stages_8h_1khz");
-    group
-        .sample_size(10)
-        .measurement_time(Duration::from_secs(20));
+    group.sample_size(10).measurement_time(Duration::from_secs(20));
     group.bench_function("iso2631_5_stage", |b| {
         b.iter(|| iso2631_5::evaluate(&resample(black_box(&rec), at_160), &exposure))
     });

@@ -77,16 +77,17 @@ pub fn assess(
     let rec = conditioned.recording;
     progress(0.05);
 
-    let iso2631_1 = match evaluate_iso2631_1(&rec, options, &mut warnings) {
-        Ok(section) => Some(section),
-        Err(e) => {
-            warnings.push(Warning::new(
-                "iso2631_1_omitted",
-                format!("ISO 2631-1 not evaluated: {e}"),
-            ));
-            None
-        }
-    };
+    let iso2631_1 =
+        match evaluate_iso2631_1(&rec, options, &mut warnings) {
+            Ok(section) => Some(section),
+            Err(e) => {
+                warnings.push(Warning::new(
+                    "iso2631_1_omitted",
+                    format!("ISO 2631-1 not evaluated: {e}"),
+                ));
+                None
+            }
+        };
     progress(0.25);
 
     let iso2631_5 = evaluate_iso2631_5(&rec, options, &mut warnings);
@@ -101,41 +102,24 @@ pub fn assess(
     let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
     let body_mass = options.subject.body_mass();
     let simulated = if options.keep_series {
-        spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine).map(
-            |simulation| {
-                simulation
-                    .series
-                    .l5s1_force_n
-                    .iter()
-                    .for_each(|&f| route.push(f64::from(f)));
-                (simulation.summary, Some(simulation.series))
-            },
-        )
+        spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine).map(|simulation| {
+            simulation.series.l5s1_force_n.iter().for_each(|&f| route.push(f64::from(f)));
+            (simulation.summary, Some(simulation.series))
+        })
     } else {
-        spine::simulate_summary(
-            rec.axis(Axis::Z),
-            rec.rate(),
-            body_mass,
-            &options.spine,
-            |f| route.push(f),
-        )
-        .map(|summary| (summary, None))
+        spine::simulate_summary(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine, |f| route.push(f))
+            .map(|summary| (summary, None))
     };
     let (spine_report, series) = match simulated {
         Ok((summary, series)) => (Some(summary), series),
         Err(e) => {
-            warnings.push(Warning::new(
-                "spine_omitted",
-                format!("spine model not run: {e}"),
-            ));
+            warnings.push(Warning::new("spine_omitted", format!("spine model not run: {e}")));
             (None, None)
         }
     };
     progress(0.9);
     // Without a model run the IRF keeps its seat route only.
-    let model_route = spine_report
-        .as_ref()
-        .and_then(|s| route.finish(s.l5s1_force_n.static_n));
+    let model_route = spine_report.as_ref().and_then(|s| route.finish(s.l5s1_force_n.static_n));
     let irf = irf::report(peak_seat_z_ms2, model_route, &options.subject, &options.irf);
     progress(1.0);
 

@@ -199,19 +199,12 @@ fn progress_reaches_one_and_never_goes_back() {
 fn iso2631_1_between_160_hz_and_1_khz_matches_the_1_khz_record() {
     // The bilinear weightings lose up to 3.4 % (400 Hz) and 55 % (256 Hz) near 80 Hz; the pipeline upsamples
     // such records to 1 kHz first, so the same signal recorded at 256, 400 and 1000 Hz gives the same a_w.
-    let reference = report(recording(1000.0, 0.0), GravityRemoval::Mean)
-        .iso2631_1
-        .unwrap();
+    let reference = report(recording(1000.0, 0.0), GravityRemoval::Mean).iso2631_1.unwrap();
     for fs in [256.0, 400.0] {
-        let low = report(recording(fs, 0.0), GravityRemoval::Mean)
-            .iso2631_1
-            .unwrap();
+        let low = report(recording(fs, 0.0), GravityRemoval::Mean).iso2631_1.unwrap();
         for axis in spinedose_core::Axis::ALL {
             let (a, b) = (low.axes.get(axis).a_w_ms2, reference.axes.get(axis).a_w_ms2);
-            assert!(
-                rel(a, b) < 0.01,
-                "{fs} Hz axis {axis}: a_w {a} vs {b} at 1 kHz"
-            );
+            assert!(rel(a, b) < 0.01, "{fs} Hz axis {axis}: a_w {a} vs {b} at 1 kHz");
         }
     }
 }
@@ -222,11 +215,7 @@ fn a_stage_that_cannot_run_is_null_with_a_warning_not_an_error() {
     let r = report(recording(0.5, 0.0), GravityRemoval::Mean);
     assert!(r.iso2631_1.is_none() && r.iso2631_5.is_none() && r.spine.is_none());
     for code in ["iso2631_1_omitted", "iso2631_5_omitted", "spine_omitted"] {
-        assert!(
-            r.input.warnings.iter().any(|w| w.code == code),
-            "{code} missing: {:?}",
-            r.input.warnings
-        );
+        assert!(r.input.warnings.iter().any(|w| w.code == code), "{code} missing: {:?}", r.input.warnings);
     }
     let irf = r.irf.unwrap();
     assert!(irf.model.is_none(), "no model route without a model run");

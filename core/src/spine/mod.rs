@@ -207,14 +207,7 @@ fn run(
             // h ≤ 1 ms suits the default set; a scaled or user-supplied set can have a faster pole
             // (masses-only at 20 kg: −5142 s⁻¹), so the step also stays inside RK4's stability region.
             let limit = max_step.min(rk4::stable_step_s(&params));
-            let n = rk4::sub_steps(
-                dt,
-                if max_step.is_finite() {
-                    limit
-                } else {
-                    max_step
-                },
-            );
+            let n = rk4::sub_steps(dt, if max_step.is_finite() { limit } else { max_step });
             let rk = Rk4::new(&ss, dt, n, compression_only);
             let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
                 let k1 = rk.derivative(x, u0);
