@@ -4,11 +4,16 @@
 //! a SWAR decimal parser that also finds where each field ends, see `number.rs`), so locating an error
 //! (physical line, field, column name) costs nothing on the good path and nothing but the f32 samples
 //! grows with the file. The `csv` crate reads the header and any quoted row, where quoting rules matter
-//! and speed does not. Measured (CPU time, 72 MB `t,x,y,z` file, contended 2-core dev VM): this path with
-//! every check 245 MB/s; `csv::ByteRecord` + fast-float2 with no checks at all 230 MB/s; the bare SWAR
-//! parse of the same fields 430 MB/s, so the per-row bookkeeping is what keeps it below the 400 MB/s
-//! target (see the final report of issue 2). Only the decoded f32 samples grow with the file (plus the
-//! timestamps, and only when interpolation of irregular stamps was asked for).
+//! and speed does not. After the first 1000 rows, a plain `t,x,y,z` row (1–7 digits either side of the
+//! mark, nothing else in the cells) takes `fast_row`: four `number::parse_fixed` calls and the time check,
+//! no per-column dispatch; anything else falls back, before anything is recorded, to the general path,
+//! whose errors are the ones users see. Measured (contended 2-core dev VM, same session): 8-hour 1 kHz
+//! file (1.18 GB), CPU user time 4.79 → 3.13 s (247 → 378 MB/s; with system time 234 → 346 MB/s), wall
+//! 5.5 → 3.7 s, peak RSS 333 MiB both (≈ 1.0× the decoded f32 samples); criterion 20-minute table
+//! 207 → 306 MiB/s wall; `csv::ByteRecord` + fast-float2 with no checks at all ~230 MB/s. The 400 MB/s
+//! target is close but not met on this machine: what is left is spread over line splitting (memchr,
+//! 7 %), the time histogram and the three sample pushes. Only the decoded f32 samples grow with the
+//! file (plus the timestamps, and only when interpolation of irregular stamps was asked for).
 
 use super::columns::{HeaderLayout, layout_from_header};
 use super::error::{IngestError, IngestErrorKind};
@@ -53,6 +58,8 @@ struct Layout {
     time: Option<TimeColumn>,
     /// A time column holding numbers (not ISO 8601 text): the hot path.
     numeric_time: bool,
+    /// Set for the common `t,x,y,z` shape: the axis each of columns 1–3 feeds.
+    fast_axes: Option<[usize; 3]>,
 }
 
 struct State<'o> {
@@ -142,6 +149,14 @@ fn looks_like_data(fields: &[Vec<u8>], sep: u8) -> bool {
 impl State<'_> {
     fn line(&mut self, line_no: u64, line: &[u8], padded: &[u8]) -> Result<(), IngestError> {
         if let Some(layout) = &mut self.layout {
+            // Hottest path: a plain row after the first 1000 (which also measure the time resolution).
+            // Comment and blank lines never pass it.
+            if self.rows >= 1000
+                && let Some(result) = fast_row(layout, &mut self.samples, line, padded, line_no)
+            {
+                self.rows += 1;
+                return result;
+            }
             // Hot path: data rows.
             if line.first() == Some(&b'#') || is_blank(line) {
                 return Ok(());
@@ -267,8 +282,17 @@ impl State<'_> {
         let last_used = roles.iter().rposition(|r| *r != Role::Skip).unwrap_or(0);
         roles.truncate(last_used + 1);
         let numeric_time = time.as_ref().is_some_and(|t| t.kind != TimeKind::Iso8601);
+        let fast_axes = match roles.as_slice() {
+            [Role::Time, Role::Accel(a), Role::Accel(b), Role::Accel(c)]
+                if numeric_time && expected_fields == 4 =>
+            {
+                Some([*a, *b, *c])
+            }
+            _ => None,
+        };
         Ok(Layout {
             numeric_time,
+            fast_axes,
             sep,
             decimal_comma,
             roles,
@@ -428,6 +452,12 @@ fn parse_row(
     line_no: u64,
     row: u64,
 ) -> Result<(), IngestError> {
+    // A quote anywhere sends the whole row to the quoting rules up front: found only at a later cell,
+    // the row's time would already have been pushed, and the quoted path would push it again (a bogus
+    // "duplicate timestamp").
+    if memchr::memchr(b'"', line).is_some() {
+        return parse_quoted_row(layout, samples, line, line_no, row);
+    }
     let sep = layout.sep;
     let mut pos = 0usize;
     let mut accel = [0f32; 3];
@@ -503,6 +533,55 @@ fn parse_row(
         s.push(v);
     }
     Ok(())
+}
+
+/// The common shape, `t,x,y,z` with plain decimals and nothing else in the cells, in one pass with
+/// [`number::parse_fixed`]. `None` (any other text, a non-finite sample) hands the row to the general
+/// path before anything is recorded, so its errors and their locations are the ones users see; the
+/// values are bit-identical to the general path's, so the time check here reports what it would.
+#[inline(always)]
+fn fast_row(
+    layout: &mut Layout,
+    samples: &mut [Vec<f32>; 3],
+    line: &[u8],
+    padded: &[u8],
+    line_no: u64,
+) -> Option<Result<(), IngestError>> {
+    let axes = layout.fast_axes?;
+    let sep = layout.sep;
+    let decimal = if layout.decimal_comma { b',' } else { b'.' };
+    // `padded` continues past the line with a line break, which ends a digit run and is neither a
+    // separator nor a decimal mark: no field can run into the next line.
+    let (t, mut end) = number::parse_fixed(padded, decimal)?;
+    let mut accel = [0f64; 3];
+    for a in &mut accel {
+        if *padded.get(end)? != sep {
+            return None;
+        }
+        let (v, used) = number::parse_fixed(padded.get(end + 1..)?, decimal)?;
+        *a = v;
+        end += 1 + used;
+    }
+    if end != line.len() {
+        return None;
+    }
+    let scale = layout.scale;
+    let accel = accel.map(|v| (v * scale) as f32);
+    if !accel.iter().all(|s| s.is_finite()) {
+        return None;
+    }
+    let time = layout.time.as_mut()?;
+    if time.first_value.is_none() {
+        time.first_value = Some(t);
+    }
+    let name = layout.names.first().map(String::as_str).unwrap_or("t");
+    Some(time.checker.push(t, line_no, name, 1).map(|()| {
+        for (axis, v) in axes.into_iter().zip(accel) {
+            if let Some(s) = samples.get_mut(axis) {
+                s.push(v);
+            }
+        }
+    }))
 }
 
 #[cold]
@@ -685,4 +764,88 @@ fn parse_quoted_row(
         s.push(v);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{IngestOptions, decode};
+    use crate::Axis;
+
+    /// 3000 rows of `t,x,y,z`; `sep` joins the cells (", " keeps every row off the fast path).
+    fn table(sep: &str, fault: Option<(usize, usize, &str)>) -> String {
+        let mut out = String::from("t,x,y,z\n");
+        for i in 0..3000 {
+            let t = format!("{:.3}", i as f64 / 1000.0);
+            let v = |k: f64| {
+                format!(
+                    "{:.6}",
+                    (k * i as f64).sin() * if k > 0.2 { -1.0 } else { 1.0 }
+                )
+            };
+            let mut cells = [t, v(0.1), v(0.3), v(0.7)];
+            if let Some((row, col, text)) = fault
+                && row == i
+                && let Some(c) = cells.get_mut(col)
+            {
+                *c = text.to_string();
+            }
+            out.push_str(&cells.join(sep));
+            out.push('\n');
+        }
+        out
+    }
+
+    fn options() -> IngestOptions {
+        IngestOptions {
+            file_name: Some("t.csv".into()),
+            ..IngestOptions::default()
+        }
+    }
+
+    #[test]
+    fn fast_rows_decode_as_the_general_path_does() {
+        let fast = decode(table(",", None).as_bytes(), &options()).unwrap();
+        let general = decode(table(", ", None).as_bytes(), &options()).unwrap();
+        assert_eq!(fast.recording, general.recording);
+        assert_eq!(fast.recording.len(), 3000);
+        // Row 2500 (line 2502), z = −sin(0.7 · 2500) printed with 6 decimals, against the text.
+        let z: f64 = format!("{:.6}", -(0.7f64 * 2500.0).sin()).parse().unwrap();
+        assert_eq!(fast.recording.axis(Axis::Z)[2500], z as f32);
+    }
+
+    #[test]
+    fn faults_past_the_first_rows_keep_their_located_errors() {
+        // (column index, cell text, expected 1-based column of the error).
+        for (col, text, column) in [
+            (0, "2.499", 1),
+            (0, "2.498", 1),
+            (2, "abc", 3),
+            (3, "", 4),
+            (1, "1e999", 2),
+            (0, "t", 1),
+        ] {
+            let fast = decode(table(",", Some((2500, col, text))).as_bytes(), &options());
+            let general = decode(table(", ", Some((2500, col, text))).as_bytes(), &options());
+            let (Err(f), Err(g)) = (fast, general) else {
+                panic!("{text:?} in column {column} was accepted");
+            };
+            assert_eq!(
+                (f.line, f.column),
+                (Some(2502), Some(column)),
+                "{text:?}: {f}"
+            );
+            assert_eq!(
+                (f.kind, &f.field),
+                (g.kind, &g.field),
+                "{text:?}: {f} vs {g}"
+            );
+        }
+        // A quoted cell is not an error: the general path reads it.
+        let quoted = decode(
+            table(",", Some((2500, 2, "\"0.5\""))).as_bytes(),
+            &options(),
+        )
+        .unwrap();
+        assert_eq!(quoted.recording.axis(Axis::Y)[2500], 0.5);
+    }
 }
