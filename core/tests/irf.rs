@@ -65,16 +65,11 @@ fn eq_8_from_the_density_law() {
     // With ρ through the paper's three points, σ_u ∝ ρ² and Eq. 2 this fit gives −0.153·age + 11.42:
     // the slope to the paper's precision, the intercept 0.06 below 11.48 (a fit over every year gives 11.15,
     // because A_30(age) is convex). σ_u ∝ ρ or ρ³, or Eq. 3 / Eq. 6 in place of Eq. 2, give intercepts
-    // of 7.4, 16.3, 14.4 and 13.1: the ±0.1 band still tells the right law from every other.
+    // of 7.4, 16.3, 14.4 and 13.1: the ±0.1 band still tells the right law from every other. The paper's
+    // own route (its rounded Eq. 7) lands within ±0.05: `eq_8_reproduced_through_the_papers_rounded_eq_7`.
     let ages = [25.0, 45.0, 65.0];
     let pts: Vec<(f64, f64)> = ages.iter().map(|&y| (y, a30_ms2(y))).collect();
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    let slope = sxy / sxx;
-    let intercept = my - slope * mx;
+    let (slope, intercept) = fit(&pts);
     println!("A_30 = {slope:.4}·age + {intercept:.4}");
     assert!((slope + 0.15).abs() <= 0.01, "slope {slope}");
     assert!((intercept - 11.48).abs() <= 0.1, "intercept {intercept}");
@@ -91,6 +86,35 @@ fn eq_8_from_the_density_law() {
     for age in ages {
         assert!((irf_seat_percent(a30_ms2(age), age) - 30.0).abs() < 1e-9);
     }
+}
+
+/// Least-squares line through (age, A_30) points: (slope, intercept).
+fn fit(pts: &[(f64, f64)]) -> (f64, f64) {
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    let slope = sxy / sxx;
+    (slope, my - slope * mx)
+}
+
+#[test]
+fn eq_8_reproduced_through_the_papers_rounded_eq_7() {
+    // The paper draws Fig. 10 from its rounded Eq. 7 (IRF = 5.3 A + 9 at σ_u = 3 MPa, i.e. 45 years) scaled
+    // by σ_u(45)/σ_u(age), reads A_30 at 25, 45 and 65 years and fits Eq. 8 through them. Doing the same
+    // with our σ_u(age) must land on −0.15·age + 11.48 to the tolerances (slope ±0.01,
+    // intercept ±0.05); σ_u ∝ ρ or ρ³ would miss the intercept by more than 3 m/s².
+    let pts: Vec<(f64, f64)> = [25.0, 45.0, 65.0]
+        .iter()
+        .map(|&age| {
+            let scale = sigma_u_mpa(45.0) / sigma_u_mpa(age);
+            (age, (30.0 / scale - 9.0) / 5.3)
+        })
+        .collect();
+    let (slope, intercept) = fit(&pts);
+    assert!((slope + 0.15).abs() <= 0.01, "slope {slope}");
+    assert!((intercept - 11.48).abs() <= 0.05, "intercept {intercept}");
 }
 
 #[test]
