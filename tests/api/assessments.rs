@@ -1,4 +1,4 @@
-use crate::helpers::{json_recording, problem, spawn_app};
+use crate::helpers::{json_recording, location, problem, spawn_app};
 
 #[tokio::test]
 async fn upload_assess_poll_gives_a_report_series_plots_and_metrics() {
@@ -14,13 +14,7 @@ async fn upload_assess_poll_gives_a_report_series_plots_and_metrics() {
         .assess(serde_json::json!({"recording_id": id, "exposure": {"daily_exposure_h": 4}}))
         .await;
     assert_eq!(r.status(), 202);
-    let location = r
-        .headers()
-        .get("location")
-        .unwrap()
-        .to_str()
-        .unwrap()
-        .to_owned();
+    let location = location(&r);
     let queued: serde_json::Value = r.json().await.unwrap();
     assert_eq!(
         location,
@@ -68,22 +62,12 @@ async fn upload_assess_poll_gives_a_report_series_plots_and_metrics() {
     assert!(svg.text().await.unwrap().starts_with("<svg"));
 
     let list: serde_json::Value = app
-        .get("/api/v1/assessments?status=done&operator_id=op1")
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+        .get_json("/api/v1/assessments?status=done&operator_id=op1")
+        .await;
     assert_eq!(list["items"][0]["id"], aid.as_str());
     let none: serde_json::Value = app
-        .get("/api/v1/assessments?status=done&operator_id=someone-else")
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+        .get_json("/api/v1/assessments?status=done&operator_id=someone-else")
+        .await;
     assert_eq!(none["items"].as_array().unwrap().len(), 0);
 
     let metrics = app

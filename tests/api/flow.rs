@@ -16,14 +16,7 @@ async fn upload_assess_poll_report_equals_the_cli() {
     let path = fixture("seatpad_generic_1000Hz_ms2.csv");
     let csv = std::fs::read(&path).unwrap();
     let id = app.upload_ok(csv, "text/csv", "?vehicle_id=loader-1").await;
-    let summary: serde_json::Value = app
-        .get(&format!("/api/v1/recordings/{id}"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let summary: serde_json::Value = app.get_json(&format!("/api/v1/recordings/{id}")).await;
     assert_eq!(summary["sample_rate_hz"], 1000.0);
     assert_eq!(summary["samples"], 2000);
     assert_eq!(summary["format"], "csv");

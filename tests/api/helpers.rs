@@ -77,6 +77,17 @@ impl TestApp {
         self.client.get(self.url(path)).bearer_auth(&self.api_key)
     }
 
+    /// GET with this app's key, asserting nothing but a JSON body.
+    pub async fn get_json(&self, path: &str) -> serde_json::Value {
+        self.get(path)
+            .send()
+            .await
+            .expect("request sent")
+            .json()
+            .await
+            .expect("json body")
+    }
+
     pub fn post(&self, path: &str) -> reqwest::RequestBuilder {
         self.client.post(self.url(path)).bearer_auth(&self.api_key)
     }
@@ -156,6 +167,15 @@ pub fn json_recording(n: usize, rate_hz: f64) -> String {
     let y: Vec<f64> = (0..n).map(|k| 0.1 * (k as f64 / 5.0).cos()).collect();
     serde_json::json!({"sample_rate_hz": rate_hz, "units": "m/s2", "x": x, "y": y, "z": z})
         .to_string()
+}
+
+/// The `Location` header of a response, as a string.
+pub fn location(r: &reqwest::Response) -> String {
+    r.headers()
+        .get("location")
+        .and_then(|v| v.to_str().ok())
+        .expect("a Location header")
+        .to_owned()
 }
 
 /// Asserts a problem+json response with `status`, returning the document.

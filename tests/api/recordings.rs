@@ -1,4 +1,4 @@
-use crate::helpers::{json_recording, problem, spawn_app};
+use crate::helpers::{json_recording, location, problem, spawn_app};
 
 #[tokio::test]
 async fn upload_stores_every_sample_and_returns_a_summary() {
@@ -14,13 +14,7 @@ async fn upload_stores_every_sample_and_returns_a_summary() {
         )
         .await;
     assert_eq!(r.status(), 201);
-    let location = r
-        .headers()
-        .get("location")
-        .unwrap()
-        .to_str()
-        .unwrap()
-        .to_owned();
+    let location = location(&r);
     let s: serde_json::Value = r.json().await.unwrap();
     assert_eq!(
         location,
@@ -54,14 +48,7 @@ async fn upload_stores_every_sample_and_returns_a_summary() {
             .collect();
         assert_eq!(recording.axis(axis), expected.as_slice(), "axis {name}");
     }
-    let got: serde_json::Value = app
-        .get(&location)
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let got: serde_json::Value = app.get_json(&location).await;
     assert_eq!(got, s);
     app.stop().await;
 }
@@ -84,14 +71,7 @@ async fn idempotent_retry_returns_the_first_result_and_key_reuse_is_422() {
     assert_eq!(again.status(), 200);
     let again: serde_json::Value = again.json().await.unwrap();
     assert_eq!(again, first);
-    let list: serde_json::Value = app
-        .get("/api/v1/recordings")
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let list: serde_json::Value = app.get_json("/api/v1/recordings").await;
     assert_eq!(
         list["items"].as_array().unwrap().len(),
         1,
@@ -128,13 +108,8 @@ async fn multipart_with_metadata_and_filtered_cursor_pages() {
     }
     // Three "even" recordings, two per page: a page of 2 with a cursor, then a page of 1 without.
     let p1: serde_json::Value = app
-        .get("/api/v1/recordings?operator_id=even&limit=2")
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+        .get_json("/api/v1/recordings?operator_id=even&limit=2")
+        .await;
     let items = p1["items"].as_array().unwrap();
     assert_eq!(items.len(), 2);
     assert!(items.iter().all(|r| r["operator_id"] == "even"));
