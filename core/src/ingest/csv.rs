@@ -5,19 +5,20 @@
 //! (physical line, field, column name) costs nothing on the good path and nothing but the f32 samples
 //! grows with the file. The `csv` crate reads the header and any quoted row, where quoting rules matter
 //! and speed does not. After the first 1000 rows, a plain `t,x,y,z` row (1–7 digits either side of the
-//! mark, nothing else in the cells) takes `fast_row`: four `number::parse_fixed` calls and the time check,
-//! no per-column dispatch; anything else falls back, before anything is recorded, to the general path,
-//! whose errors are the ones users see. Measured (contended 2-core dev VM, same session): 8-hour 1 kHz
-//! file (1.18 GB), CPU user time 4.79 → 3.13 s (247 → 378 MB/s; with system time 234 → 346 MB/s), wall
-//! 5.5 → 3.7 s, peak RSS 333 MiB both (≈ 1.0× the decoded f32 samples); criterion 20-minute table
-//! 207 → 306 MiB/s wall; `csv::ByteRecord` + fast-float2 with no checks at all ~230 MB/s. The 400 MB/s
-//! target is close but not met on this machine: what is left is spread over line splitting (memchr,
-//! 7 %), the time histogram and the three sample pushes. Only the decoded f32 samples grow with the
-//! file (plus the timestamps, and only when interpolation of irregular stamps was asked for).
+//! mark, nothing else in the cells, `\n` or `\r\n` after it) takes `fast_row` straight from the read
+//! buffer, before any newline search: four `number::parse_fixed` calls and the common-bin time step, no
+//! per-column dispatch, and it reports where the row ends; anything else falls back, before anything is
+//! recorded, to the general path, whose errors are the ones users see. Measured (contended 2-core dev
+//! VM, best of 3, same session): 8-hour 1 kHz file (1.18 GB), user 3.16 → 2.38 s (374 → 497 MB/s of
+//! user CPU), sys 0.31 → 0.25 s, wall 4.26 → 2.72 s (278 → 435 MB/s), peak RSS 333 MiB both (≈ 1.0×
+//! the decoded f32 samples). Earlier: user 4.79 → 3.13 s for the fixed-shape parser; criterion
+//! 20-minute table 207 → 306 MiB/s wall; `csv::ByteRecord` + fast-float2 with no checks ~230 MB/s.
+//! Only the decoded f32 samples grow with the file (plus the timestamps, and only when interpolation
+//! of irregular stamps was asked for).
 
 use super::columns::{HeaderLayout, layout_from_header};
 use super::error::{IngestError, IngestErrorKind};
-use super::lines::for_each_line;
+use super::lines::{LineSink, for_each_row};
 use super::number;
 use super::time::{IsoStamp, TimeChecker, TimeKind, decimal_resolution, parse_iso8601};
 use super::units::{Units, hint_from_comment};
@@ -151,12 +152,6 @@ impl State<'_> {
         if let Some(layout) = &mut self.layout {
             // Hottest path: a plain row after the first 1000 (which also measure the time resolution).
             // Comment and blank lines never pass it.
-            if self.rows >= 1000
-                && let Some(result) = fast_row(layout, &mut self.samples, line, padded, line_no)
-            {
-                self.rows += 1;
-                return result;
-            }
             // Hot path: data rows.
             if line.first() == Some(&b'#') || is_blank(line) {
                 return Ok(());
@@ -347,6 +342,45 @@ impl State<'_> {
     }
 }
 
+struct Sink<'o> {
+    state: State<'o>,
+    reserved: bool,
+}
+
+impl LineSink for Sink<'_> {
+    /// A plain row after the first 1000 (which also measure the time resolution), parsed straight
+    /// from the read buffer. Comment and blank lines never pass it.
+    #[inline(always)]
+    fn whole_line(&mut self, rest: &[u8], valid: usize) -> Option<usize> {
+        let state = &mut self.state;
+        if state.rows < 1000 {
+            return None;
+        }
+        let layout = state.layout.as_mut()?;
+        let len = fast_row(layout, &mut state.samples, rest, valid)?;
+        state.rows += 1;
+        Some(len)
+    }
+
+    fn line(&mut self, line_no: u64, line: &[u8], padded: &[u8]) -> Result<(), IngestError> {
+        let state = &mut self.state;
+        state.line(line_no, line, padded)?;
+        // Once the row length is known, reserve for the whole file from the size hint.
+        if !self.reserved && state.rows == 64 {
+            self.reserved = true;
+            if let Some(bytes) = state.options.size_hint_bytes {
+                let per_row = (line.len() as u64 + 1).max(8);
+                let rows =
+                    usize::try_from((bytes / per_row).saturating_mul(103) / 100).unwrap_or(0);
+                for s in &mut state.samples {
+                    s.reserve(rows.min(1 << 32).saturating_sub(s.len()));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Decodes delimited text; samples are in m/s² on the source axes (the caller maps them).
 pub(super) fn read_csv<R: Read>(
     reader: R,
@@ -366,23 +400,12 @@ pub(super) fn read_csv<R: Read>(
     for s in &mut state.samples {
         s.reserve(reserve.min(1 << 20));
     }
-    let mut reserved = false;
-    for_each_line(reader, |line_no, line, padded| {
-        state.line(line_no, line, padded)?;
-        // Once the row length is known, reserve for the whole file from the size hint.
-        if !reserved && state.rows == 64 {
-            reserved = true;
-            if let Some(bytes) = options.size_hint_bytes {
-                let per_row = (line.len() as u64 + 1).max(8);
-                let rows =
-                    usize::try_from((bytes / per_row).saturating_mul(103) / 100).unwrap_or(0);
-                for s in &mut state.samples {
-                    s.reserve(rows.min(1 << 32).saturating_sub(s.len()));
-                }
-            }
-        }
-        Ok(())
-    })?;
+    let mut sink = Sink {
+        state,
+        reserved: false,
+    };
+    for_each_row(reader, &mut sink)?;
+    let state = sink.state;
     if state.rows == 0 {
         return Err(IngestError::empty());
     }
@@ -538,20 +561,23 @@ fn parse_row(
 /// The common shape, `t,x,y,z` with plain decimals and nothing else in the cells, in one pass with
 /// [`number::parse_fixed`]. `None` (any other text, a non-finite sample) hands the row to the general
 /// path before anything is recorded, so its errors and their locations are the ones users see; the
-/// values are bit-identical to the general path's, so the time check here reports what it would.
+/// values are bit-identical to the general path's. Only a time step in the common histogram bin is
+/// taken here (`TimeChecker::push_fast`); any other step, and every error, is the general path's, so
+/// the good path returns no error value. `rest` starts at the row and runs past it; only its first
+/// `valid` bytes are data. Returns the index of the `\n` that ends the row (after `\r` for CRLF), below
+/// `valid`.
 #[inline(always)]
 fn fast_row(
     layout: &mut Layout,
     samples: &mut [Vec<f32>; 3],
-    line: &[u8],
     padded: &[u8],
-    line_no: u64,
-) -> Option<Result<(), IngestError>> {
+    valid: usize,
+) -> Option<usize> {
     let axes = layout.fast_axes?;
     let sep = layout.sep;
     let decimal = if layout.decimal_comma { b',' } else { b'.' };
-    // `padded` continues past the line with a line break, which ends a digit run and is neither a
-    // separator nor a decimal mark: no field can run into the next line.
+    // A line break ends a digit run and is neither a separator nor a decimal mark: no field runs into
+    // the next line, and bytes past `valid` (stale) are only ever read ahead, never taken.
     let (t, mut end) = number::parse_fixed(padded, decimal)?;
     let mut accel = [0f64; 3];
     for a in &mut accel {
@@ -562,7 +588,13 @@ fn fast_row(
         *a = v;
         end += 1 + used;
     }
-    if end != line.len() {
+    // A number cannot run into a `\n` (not a digit), so every byte up to it is data once it is < valid.
+    let len = match *padded.get(end)? {
+        b'\n' => end,
+        b'\r' if padded.get(end + 1) == Some(&b'\n') => end + 1,
+        _ => return None,
+    };
+    if len >= valid {
         return None;
     }
     let scale = layout.scale;
@@ -574,14 +606,15 @@ fn fast_row(
     if time.first_value.is_none() {
         time.first_value = Some(t);
     }
-    let name = layout.names.first().map(String::as_str).unwrap_or("t");
-    Some(time.checker.push(t, line_no, name, 1).map(|()| {
-        for (axis, v) in axes.into_iter().zip(accel) {
-            if let Some(s) = samples.get_mut(axis) {
-                s.push(v);
-            }
+    if !time.checker.push_fast(t) {
+        return None;
+    }
+    for (axis, v) in axes.into_iter().zip(accel) {
+        if let Some(s) = samples.get_mut(axis) {
+            s.push(v);
         }
-    }))
+    }
+    Some(len)
 }
 
 #[cold]
@@ -811,6 +844,44 @@ mod tests {
         // Row 2500 (line 2502), z = −sin(0.7 · 2500) printed with 6 decimals, against the text.
         let z: f64 = format!("{:.6}", -(0.7f64 * 2500.0).sin()).parse().unwrap();
         assert_eq!(fast.recording.axis(Axis::Z)[2500], z as f32);
+    }
+
+    /// A reader handing out `n` bytes per call, so rows straddle the read buffer's refills.
+    struct Chunks<'a>(&'a [u8], usize);
+    impl std::io::Read for Chunks<'_> {
+        fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+            let n = self.1.min(out.len()).min(self.0.len());
+            let (head, rest) = self.0.split_at(n);
+            out[..n].copy_from_slice(head);
+            self.0 = rest;
+            Ok(n)
+        }
+    }
+
+    #[test]
+    fn rows_taken_from_the_buffer_match_the_general_path_across_refills_and_crlf() {
+        // ~5 MB: rows cross the 1 MiB buffer's refills at every offset the 4093-byte reads give.
+        let big = |sep: &str| table(sep, None).repeat(50).replace("t,x,y,z\n", "");
+        let header = "t,x,y,z\n";
+        let rows = |sep: &str| {
+            // Times must increase: renumber the repeated rows with 6-decimal stamps.
+            big(sep)
+                .lines()
+                .enumerate()
+                .map(|(i, l)| {
+                    let rest = l.split_once(sep).map_or("", |(_, r)| r);
+                    format!("{:.6}{sep}{rest}", i as f64 / 1000.0)
+                })
+                .collect::<Vec<_>>()
+        };
+        for eol in ["\n", "\r\n"] {
+            let fast = format!("{header}{}{eol}", rows(",").join(eol));
+            let general = format!("{header}{}{eol}", rows(", ").join(eol));
+            let f = decode(Chunks(fast.as_bytes(), 4093), &options()).unwrap();
+            let g = decode(general.as_bytes(), &options()).unwrap();
+            assert_eq!(f.recording.len(), 150_000);
+            assert_eq!(f.recording, g.recording, "{eol:?}");
+        }
     }
 
     #[test]

@@ -182,7 +182,16 @@ impl TimeChecker {
     /// Adds the time `t` of the row at physical line `line`; duplicates and backward steps fail at once.
     #[inline(always)]
     pub fn push(&mut self, t: f64, line: u64, field: &str, column: u64) -> Result<(), IngestError> {
-        // Hot path: a step in the same histogram bin as the previous one.
+        if self.push_fast(t) {
+            return Ok(());
+        }
+        self.push_general(t, line, field, column)
+    }
+
+    /// The hot path of [`Self::push`]: a step in the same histogram bin as the previous one. `false`
+    /// records nothing (the caller then goes through `push`), so the common case returns no error value.
+    #[inline(always)]
+    pub fn push_fast(&mut self, t: f64) -> bool {
         if self.kept.is_none() && self.n >= 2 {
             let d = t - self.prev;
             if d > 0.0 {
@@ -196,11 +205,11 @@ impl TimeChecker {
                     bin.max = bin.max.max(d);
                     self.prev = t;
                     self.n += 1;
-                    return Ok(());
+                    return true;
                 }
             }
         }
-        self.push_general(t, line, field, column)
+        false
     }
 
     #[inline(never)]
