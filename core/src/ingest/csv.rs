@@ -10,9 +10,12 @@
 //! per-column dispatch, and it reports where the row ends; anything else falls back, before anything is
 //! recorded, to the general path, whose errors are the ones users see. Measured (contended 2-core dev
 //! VM, best of 3, same session): 8-hour 1 kHz file (1.18 GB), user 3.16 → 2.38 s (374 → 497 MB/s of
-//! user CPU), sys 0.31 → 0.25 s, wall 4.26 → 2.72 s (278 → 435 MB/s), peak RSS 333 MiB both (≈ 1.0×
+//! user CPU), sys 0.34 → 0.25 s, wall 4.26 → 2.72 s (278 → 435 MB/s), peak RSS 333 MiB both (≈ 1.0×
 //! the decoded f32 samples). Earlier: user 4.79 → 3.13 s for the fixed-shape parser; criterion
 //! 20-minute table 207 → 306 MiB/s wall; `csv::ByteRecord` + fast-float2 with no checks ~230 MB/s.
+//! Tried and slower (user 2.36 → 2.75 s): finding the three separators and the `\n` first (SWAR masks
+//! over 64 bytes) so the four number parses are independent: the loop is bound by instructions, not
+//! by the chained loads. A 4 MiB read buffer changed nothing.
 //! Only the decoded f32 samples grow with the file (plus the timestamps, and only when interpolation
 //! of irregular stamps was asked for).
 
