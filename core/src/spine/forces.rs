@@ -5,6 +5,7 @@
 
 use super::model::{State, StateSpace};
 use serde::{Deserialize, Serialize};
+use wide::f64x4;
 
 /// Extremes of a total force over the record.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
@@ -100,9 +101,12 @@ impl Track {
     }
 }
 
-/// Running extremes of every output, and the number of samples without seat contact.
+/// Running extremes of every output, and the number of samples without seat contact. The accelerations'
+/// extremes need no time, so they are lane-wise vector max/min (a non-finite value only arises in a
+/// diverged run, which is reported as an error instead).
 pub(crate) struct Tracker {
-    acc: [Track; 4],
+    acc_max: f64x4,
+    acc_min: f64x4,
     seat: Track,
     l5s1: Track,
     lost_samples: u64,
@@ -111,7 +115,8 @@ pub(crate) struct Tracker {
 impl Tracker {
     pub fn new() -> Self {
         Self {
-            acc: [Track::EMPTY; 4],
+            acc_max: f64x4::splat(f64::NEG_INFINITY),
+            acc_min: f64x4::splat(f64::INFINITY),
             seat: Track::EMPTY,
             l5s1: Track::EMPTY,
             lost_samples: 0,
@@ -120,9 +125,14 @@ impl Tracker {
 
     #[inline(always)]
     pub fn push(&mut self, i: usize, s: &Sample) {
-        for (t, &a) in self.acc.iter_mut().zip(&s.acceleration_ms2) {
-            t.push(i, a);
-        }
+        self.push_parts(i, f64x4::new(s.acceleration_ms2), s);
+    }
+
+    /// [`Tracker::push`] with the accelerations already in a vector.
+    #[inline(always)]
+    pub fn push_parts(&mut self, i: usize, acceleration_ms2: f64x4, s: &Sample) {
+        self.acc_max = acceleration_ms2.fast_max(self.acc_max);
+        self.acc_min = acceleration_ms2.fast_min(self.acc_min);
         self.seat.push(i, s.seat_force_n);
         self.l5s1.push(i, s.l5s1_force_n);
         self.lost_samples += u64::from(s.contact_lost);
@@ -142,15 +152,13 @@ impl Tracker {
             t_max_s: t.i_max as f64 * dt_s,
             t_min_s: t.i_min as f64 * dt_s,
         };
+        let (max, min) = (self.acc_max.to_array(), self.acc_min.to_array());
         let bodies = names
             .iter()
-            .zip(&self.acc)
-            .map(|(name, t)| BodySummary {
+            .zip(max.iter().zip(&min))
+            .map(|(name, (&max, &min))| BodySummary {
                 name: (*name).to_owned(),
-                acceleration_ms2: Extremes {
-                    max: t.max,
-                    min: t.min,
-                },
+                acceleration_ms2: Extremes { max, min },
             })
             .collect();
         (

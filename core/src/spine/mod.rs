@@ -22,7 +22,7 @@ pub use series::Series;
 
 use crate::exposure::BodyMass;
 use crate::recording::SampleRate;
-use exact::ExactStep;
+use exact::{ExactStep, Fused, Outputs};
 use forces::{Sample, Tracker};
 use model::{State, StateSpace};
 use rk4::Rk4;
@@ -228,15 +228,8 @@ fn run(
             (rk.h_s(), n, x, t)
         }
         Integrator::Exact => {
-            let ex = ExactStep::new(&ss.a, &ss.b, dt);
-            let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
-                let acc = ss.accelerations(x);
-                if let Some(u1) = u1 {
-                    ex.step(x, u0, u1);
-                }
-                acc
-            };
-            let (x, t) = integrate(input, &ss, false, advance, sink);
+            let fused = Fused::new(&ExactStep::new(&ss.a, &ss.b, dt), &ss, &params);
+            let (x, t) = integrate_exact(input, &fused, sink);
             (dt, 1, x, t)
         }
     };
@@ -287,4 +280,39 @@ fn integrate(
         sink(u0, &s);
     }
     (x, tracker)
+}
+
+/// [`integrate`] for the exact step, on the fused [Φ; C] block: outputs at x_k and x_{k+1} in one pass.
+#[inline(always)]
+fn integrate_exact(
+    input: &[f32],
+    fused: &Fused,
+    mut sink: impl FnMut(f64, &Sample),
+) -> (State, Tracker) {
+    let mut x = [wide::f64x4::ZERO; 2];
+    let mut tracker = Tracker::new();
+    let mut emit = |i: usize, u0: f64, o: Outputs| {
+        let [seat_force_n, l5s1_force_n, _, _] = o.forces_n.to_array();
+        let s = Sample {
+            acceleration_ms2: o.acceleration_ms2.to_array(),
+            seat_force_n,
+            l5s1_force_n,
+            contact_lost: seat_force_n < 0.0,
+        };
+        tracker.push_parts(i, o.acceleration_ms2, &s);
+        sink(u0, &s);
+    };
+    for (i, w) in input.windows(2).enumerate() {
+        let u0 = f64::from(w[0]);
+        let o = fused.step(&mut x, u0, f64::from(w[1]));
+        emit(i, u0, o);
+    }
+    if let Some(&last) = input.last() {
+        emit(input.len() - 1, f64::from(last), fused.outputs(&x));
+    }
+    let (lo, hi) = (x[0].to_array(), x[1].to_array());
+    (
+        State::from([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]),
+        tracker,
+    )
 }
