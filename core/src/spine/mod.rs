@@ -180,7 +180,11 @@ fn run(
     if input.is_empty() {
         return Err(SpineError::EmptyInput);
     }
-    if let Some(index) = input.iter().position(|v| !v.is_finite()) {
+    // branch-free blocks vectorise; the index is only searched for when there is one
+    let all_finite = input
+        .chunks(256)
+        .all(|c| c.iter().fold(true, |ok, v| ok & v.is_finite()));
+    if !all_finite && let Some(index) = input.iter().position(|v| !v.is_finite()) {
         return Err(SpineError::NonFiniteInput { index });
     }
     if fs.hz() < MIN_RATE_HZ {
