@@ -47,14 +47,23 @@ paths:
         schema:
           type: integer
           format: int32
-          minimum: 0
+          maximum: 500
+          minimum: 1
       responses:
         '200':
+          description: One page of assessments
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Page_AssessmentView'
+        '400':
+          description: A query parameter does not parse
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
@@ -84,7 +93,14 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/AssessmentView'
+        '400':
+          description: The body is not JSON
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
@@ -95,8 +111,14 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '415':
+          description: Not application/json
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '422':
-          description: An exposure or subject field is out of range
+          description: A field is unknown, of the wrong type or out of range (`field` names it)
           content:
             application/problem+json:
               schema:
@@ -124,16 +146,19 @@ paths:
           type: string
       responses:
         '200':
+          description: The assessment
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/AssessmentView'
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '404':
+          description: No such assessment for this tenant
           content:
             application/problem+json:
               schema:
@@ -168,11 +193,13 @@ paths:
               schema:
                 type: string
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '404':
+          description: No such assessment or plot, or its report section is null
           content:
             application/problem+json:
               schema:
@@ -207,23 +234,33 @@ paths:
           type: string
       - name: max_points
         in: query
-        description: Most points returned (min/max decimation), 2..=10000, default 2000.
+        description: Most points returned (min/max decimation), 2..=10000, default 2000; other values are clamped.
         required: false
         schema:
           type: integer
+          format: int64
           minimum: 0
       responses:
         '200':
+          description: The decimated signal
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/SeriesView'
+        '400':
+          description: A query parameter does not parse
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '404':
+          description: No such assessment or signal
           content:
             application/problem+json:
               schema:
@@ -266,14 +303,23 @@ paths:
         schema:
           type: integer
           format: int32
-          minimum: 0
+          maximum: 500
+          minimum: 1
       responses:
         '200':
+          description: One page of recordings
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Page_RecordingSummary'
+        '400':
+          description: A query parameter does not parse
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
@@ -389,7 +435,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/RecordingSummary'
         '400':
-          description: Bad query parameter
+          description: Bad query parameter or multipart body
           content:
             application/problem+json:
               schema:
@@ -413,7 +459,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '422':
-          description: The file is not a valid recording (with line, column, field)
+          description: The file is not a valid recording (with code, line, column, field)
           content:
             application/problem+json:
               schema:
@@ -435,11 +481,13 @@ paths:
           type: string
       responses:
         '200':
+          description: The recording
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/RecordingSummary'
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
@@ -468,11 +516,13 @@ paths:
         '204':
           description: Deleted
         '401':
+          description: Missing or invalid API key
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '404':
+          description: No such recording for this tenant
           content:
             application/problem+json:
               schema:
@@ -532,6 +582,20 @@ paths:
                 $ref: '#/components/schemas/Problem'
 components:
   schemas:
+    AssessmentId:
+      type: string
+      format: uuid
+    AssessmentInput:
+      type: object
+      description: Everything an assessment needs beyond the recording, as a client writes it.
+      properties:
+        exposure:
+          $ref: '#/components/schemas/ExposureInput'
+        options:
+          $ref: '#/components/schemas/OptionsInput'
+        subject:
+          $ref: '#/components/schemas/SubjectInput'
+      additionalProperties: false
     AssessmentView:
       type: object
       description: An assessment and, when done, its report.
@@ -559,20 +623,21 @@ components:
           - string
           - 'null'
         id:
-          type: string
+          $ref: '#/components/schemas/AssessmentId'
         progress:
           type: number
           format: double
           description: 0..1.
         recording_id:
-          type: string
+          $ref: '#/components/schemas/RecordingId'
         report:
           oneOf:
           - $ref: '#/components/schemas/Report'
             description: The report when status is done (the same object `spinedose analyze` prints).
           - type: 'null'
         request:
-          type: object
+          $ref: '#/components/schemas/AssessmentInput'
+          description: The request with every default written out.
         started_at:
           type:
           - string
@@ -626,23 +691,6 @@ components:
           $ref: '#/components/schemas/AxisDose'
         z:
           $ref: '#/components/schemas/AxisDose'
-    AxisMeans:
-      type: object
-      description: 'Mean per axis in m/s² (≈ 9.81 on z for a DC-coupled sensor: the detected gravity).'
-      required:
-      - x
-      - y
-      - z
-      properties:
-        x:
-          type: number
-          format: double
-        y:
-          type: number
-          format: double
-        z:
-          type: number
-          format: double
     BodySummary:
       type: object
       description: One body's absolute (dynamic, z up) acceleration extremes.
@@ -741,9 +789,9 @@ components:
           $ref: '#/components/schemas/Class'
         vdv:
           $ref: '#/components/schemas/Class'
-    ExposureBody:
+    ExposureInput:
       type: object
-      description: Exposure; every field defaults as in the CLI (8 h, 240 days, from age 20 for 45 years).
+      description: The optional, unvalidated form used by the API body and CLI flags (every field defaults as in the CLI).
       properties:
         age_start_years:
           type:
@@ -765,7 +813,6 @@ components:
           - number
           - 'null'
           format: double
-          description: Whole years.
       additionalProperties: false
     ExposureSection:
       type: object
@@ -1125,12 +1172,18 @@ components:
           type: object
         vdv_limit_ms175:
           type: object
+    Limits:
+      type: string
+      description: The threshold profile of the daily exposure classes, by name.
+      enum:
+      - eu
+      - de
     MassScaling:
       type: string
       description: How the model follows a body mass other than the set's nominal one.
       enum:
       - proportional
-      - masses_only
+      - masses-only
     ModelRouteReport:
       type: object
       description: 'The model route: the 4-body model''s total L5/S1 force as stress.'
@@ -1163,18 +1216,59 @@ components:
           format: double
     NewAssessment:
       type: object
-      description: What to assess.
+      description: |-
+        What to assess: a stored recording and, all optional with the CLI's defaults, the exposure, the subject
+        and the options (`spinedose analyze`'s flags in snake_case, with the same value spellings).
       required:
       - recording_id
       properties:
         exposure:
-          $ref: '#/components/schemas/ExposureBody'
+          $ref: '#/components/schemas/ExposureInput'
         gravity_removal:
-          $ref: '#/components/schemas/GravityRemoval'
+          oneOf:
+          - $ref: '#/components/schemas/GravityRemoval'
+            description: 'Deprecated: round 1''s place for `options.gravity_removal` (still read; both given must agree).'
+          - type: 'null'
+        options:
+          $ref: '#/components/schemas/OptionsInput'
         recording_id:
-          type: string
+          $ref: '#/components/schemas/RecordingId'
         subject:
-          $ref: '#/components/schemas/SubjectBody'
+          $ref: '#/components/schemas/SubjectInput'
+      additionalProperties: false
+    OptionsInput:
+      type: object
+      description: |-
+        How to compute (the CLI's `--gravity-removal`, `--integrator`, `--seat-contact`, `--mass-scaling`,
+        `--limits`); each absent field takes the CLI's default.
+      properties:
+        gravity_removal:
+          oneOf:
+          - $ref: '#/components/schemas/GravityRemoval'
+            description: |-
+              `mean` (default) removes each axis' whole-record mean before every evaluation; `none` leaves the
+              signal as given.
+          - type: 'null'
+        integrator:
+          oneOf:
+          - $ref: '#/components/schemas/Integrator'
+            description: 'The spine model''s integrator: `rk4` (default) or `exact`.'
+          - type: 'null'
+        limits:
+          oneOf:
+          - $ref: '#/components/schemas/Limits'
+            description: 'Threshold profile of the daily exposure classes: `eu` (default) or `de`.'
+          - type: 'null'
+        mass_scaling:
+          oneOf:
+          - $ref: '#/components/schemas/MassScaling'
+            description: 'How the spine model follows the body mass: `proportional` (default) or `masses-only`.'
+          - type: 'null'
+        seat_contact:
+          oneOf:
+          - $ref: '#/components/schemas/SeatContact'
+            description: 'The buttock–seat contact: `linear` (default) or `compression-only`.'
+          - type: 'null'
       additionalProperties: false
     Page_AssessmentView:
       type: object
@@ -1211,20 +1305,21 @@ components:
                 - string
                 - 'null'
               id:
-                type: string
+                $ref: '#/components/schemas/AssessmentId'
               progress:
                 type: number
                 format: double
                 description: 0..1.
               recording_id:
-                type: string
+                $ref: '#/components/schemas/RecordingId'
               report:
                 oneOf:
                 - $ref: '#/components/schemas/Report'
                   description: The report when status is done (the same object `spinedose analyze` prints).
                 - type: 'null'
               request:
-                type: object
+                $ref: '#/components/schemas/AssessmentInput'
+                description: The request with every default written out.
               started_at:
                 type:
                 - string
@@ -1263,7 +1358,8 @@ components:
                 created_at:
                   type: string
                 detected_gravity_ms2:
-                  $ref: '#/components/schemas/AxisMeans'
+                  $ref: '#/components/schemas/Xyz_f64'
+                  description: 'Mean per axis in m/s² as decoded (≈ 9.81 on z for a DC-coupled sensor: the detected gravity).'
                 duration_s:
                   type: number
                   format: double
@@ -1272,9 +1368,9 @@ components:
                   - string
                   - 'null'
                 format:
-                  type: string
+                  $ref: '#/components/schemas/Format'
                 id:
-                  type: string
+                  $ref: '#/components/schemas/RecordingId'
                 sample_rate_hz:
                   type: number
                   format: double
@@ -1286,11 +1382,11 @@ components:
                   $ref: '#/components/schemas/SourceInfo'
                   description: What the decoder learnt about the source (time column, start time, columns, …).
                 units:
-                  type: string
+                  $ref: '#/components/schemas/Units'
                 warnings:
                   type: array
                   items:
-                    $ref: '#/components/schemas/WarningView'
+                    $ref: '#/components/schemas/Warning'
             description: What the service stored.
         next_cursor:
           type:
@@ -1320,9 +1416,12 @@ components:
       - type
       - title
       - status
+      - code
       - detail
       - instance
       properties:
+        code:
+          $ref: '#/components/schemas/ProblemCode'
         column:
           type:
           - integer
@@ -1352,7 +1451,56 @@ components:
           type: string
         type:
           type: string
-          description: A URI reference naming the kind of problem (`/problems/<kind>`).
+          description: A URI reference naming the broad kind of problem (`/problems/<kind>`); `code` is the precise reason.
+    ProblemCode:
+      type: string
+      description: The stable, machine-readable reason of a problem (`code`); clients match on it, people read `detail`.
+      enum:
+      - unauthorized
+      - not_found
+      - method_not_allowed
+      - bad_request
+      - invalid_query
+      - malformed_body
+      - invalid_body
+      - invalid_input
+      - payload_too_large
+      - unsupported_media_type
+      - idempotency_key_reused
+      - queue_full
+      - unknown_recording
+      - unknown_assessment
+      - unknown_series_signal
+      - unknown_plot
+      - section_unavailable
+      - recording_in_use
+      - assessment_not_done
+      - upload_interrupted
+      - empty
+      - truncated_row
+      - non_numeric_cell
+      - non_finite
+      - bad_timestamp
+      - duplicate_timestamp
+      - non_monotonic_time
+      - timestamp_gap
+      - timestamp_jitter
+      - sample_rate_required
+      - sample_rate_mismatch
+      - invalid_sample_rate
+      - missing_columns
+      - unknown_units
+      - invalid_json
+      - partial_sample
+      - line_too_long
+      - unknown_format
+      - invalid_stored_request
+      - computation_panicked
+      - attempts_exhausted
+      - internal
+    RecordingId:
+      type: string
+      format: uuid
     RecordingSummary:
       allOf:
       - $ref: '#/components/schemas/Labels'
@@ -1372,7 +1520,8 @@ components:
           created_at:
             type: string
           detected_gravity_ms2:
-            $ref: '#/components/schemas/AxisMeans'
+            $ref: '#/components/schemas/Xyz_f64'
+            description: 'Mean per axis in m/s² as decoded (≈ 9.81 on z for a DC-coupled sensor: the detected gravity).'
           duration_s:
             type: number
             format: double
@@ -1381,9 +1530,9 @@ components:
             - string
             - 'null'
           format:
-            type: string
+            $ref: '#/components/schemas/Format'
           id:
-            type: string
+            $ref: '#/components/schemas/RecordingId'
           sample_rate_hz:
             type: number
             format: double
@@ -1395,11 +1544,11 @@ components:
             $ref: '#/components/schemas/SourceInfo'
             description: What the decoder learnt about the source (time column, start time, columns, …).
           units:
-            type: string
+            $ref: '#/components/schemas/Units'
           warnings:
             type: array
             items:
-              $ref: '#/components/schemas/WarningView'
+              $ref: '#/components/schemas/Warning'
       description: What the service stored.
     Report:
       type: object
@@ -1443,7 +1592,7 @@ components:
       description: Buttock–seat contact law.
       enum:
       - linear
-      - compression_only
+      - compression-only
     SeatRoute:
       type: object
       description: The seat route (the paper's).
@@ -1618,15 +1767,15 @@ components:
           minimum: 0
     Status:
       type: string
-      description: Job state.
+      description: Where an assessment's job is in its life.
       enum:
       - queued
       - running
       - done
       - failed
-    SubjectBody:
+    SubjectInput:
       type: object
-      description: The operator; age defaults to age_start + exposure_years, body mass to 75 kg.
+      description: The optional, unvalidated subject.
       properties:
         age_years:
           type:
@@ -1661,17 +1810,6 @@ components:
         A quality note that does not stop the assessment (the report's `input.warnings[]`).
 
         `code` is a stable snake_case identifier scripts can match on; `message` is for people.
-      required:
-      - code
-      - message
-      properties:
-        code:
-          type: string
-        message:
-          type: string
-    WarningView:
-      type: object
-      description: A warning that did not stop decoding.
       required:
       - code
       - message

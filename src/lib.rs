@@ -11,13 +11,13 @@ pub mod cli;
 pub mod config;
 /// The HTTP layer: router, one file per resource, problem+json errors, auth, OpenAPI.
 pub mod http;
+/// Typed ids of stored rows (recordings, assessments).
+pub mod ids;
 /// The durable job queue (a job row per assessment, leases) and the bounded blocking worker pool.
 pub mod jobs;
-/// The one place that calls the numerical core: decode an upload, assess a recording.
+/// The one pipeline of the CLI and the service: decode a recording, assess it.
 pub mod pipeline;
-/// Min/max decimation of model time series for plots and the series endpoint.
-pub mod series;
-/// Writing the model's full-rate time series as CSV (`analyze --series`).
+/// Streaming the model's full-rate time series as CSV (`analyze --series`).
 pub mod series_csv;
 /// Building the application (database, workers, listener) and running it until a shutdown signal.
 pub mod startup;

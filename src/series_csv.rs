@@ -1,23 +1,57 @@
-//! `--series OUT.csv`: the spine model's full-rate time series as CSV (columns of DESIGN.md).
+//! `--series OUT.csv`: the spine model's full-rate time series as CSV (columns of DESIGN.md), written row by
+//! row while the model runs, so an 8-hour record's series is never held in memory.
 
-use spinedose_core::spine::Series;
+use spinedose_core::spine::{Series, SeriesRow, SeriesSink};
+use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-pub fn write_file(path: &Path, series: &Series) -> std::io::Result<()> {
-    let file = std::fs::File::create(path)?;
-    write(BufWriter::with_capacity(1 << 20, file), series)
+/// Streams rows to a file; the first write error stops writing and is returned by [`CsvSink::finish`].
+pub struct CsvSink {
+    out: BufWriter<File>,
+    rate_hz: f64,
+    next: u64,
+    error: Option<std::io::Error>,
 }
 
-pub fn write<W: Write>(mut out: W, series: &Series) -> std::io::Result<()> {
-    writeln!(out, "{}", Series::COLUMNS.join(","))?;
-    for row in series.rows() {
-        write!(out, "{:.6}", row[0])?;
-        // The series are f32: print each value's shortest round-trip form, not f64 noise digits.
-        for v in &row[1..] {
-            write!(out, ",{}", *v as f32)?;
-        }
-        out.write_all(b"\n")?;
+impl CsvSink {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path, rate_hz: f64) -> std::io::Result<Self> {
+        let mut out = BufWriter::with_capacity(1 << 20, File::create(path)?);
+        writeln!(out, "{}", Series::COLUMNS.join(","))?;
+        Ok(Self {
+            out,
+            rate_hz,
+            next: 0,
+            error: None,
+        })
     }
-    out.flush()
+
+    fn write_row(&mut self, row: &SeriesRow) -> std::io::Result<()> {
+        write!(self.out, "{:.6}", self.next as f64 / self.rate_hz)?;
+        // The series are f32: print each value's shortest round-trip form, not f64 noise digits.
+        for v in row {
+            write!(self.out, ",{v}")?;
+        }
+        self.out.write_all(b"\n")
+    }
+
+    /// Flushes the file; the first error met while writing, if any.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => self.out.flush(),
+        }
+    }
+}
+
+impl SeriesSink for CsvSink {
+    fn push(&mut self, row: &SeriesRow) {
+        if self.error.is_none()
+            && let Err(e) = self.write_row(row)
+        {
+            self.error = Some(e);
+        }
+        self.next += 1;
+    }
 }

@@ -132,7 +132,7 @@ async fn sigkill_during_a_job_then_restart_finishes_it_once() {
 
     let store = spinedose::store::Store::open(dir.path()).await.unwrap();
     assert_eq!(
-        store.result_count(&id).await.unwrap(),
+        store.result_count(&id.parse().unwrap()).await.unwrap(),
         1,
         "exactly one result row"
     );

@@ -61,7 +61,7 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("assess_without_series", |b| {
         let options = AssessmentOptions::new(exposure, subject);
-        b.iter(|| assess(black_box(rec.clone()), vec![], &options, &mut |_| {}))
+        b.iter(|| assess(black_box(rec.clone()), vec![], &options, None, &mut |_| {}))
     });
     group.finish();
 }

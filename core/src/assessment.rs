@@ -16,9 +16,10 @@ use crate::exposure::{Exposure, Subject};
 use crate::irf::{self, IrfParams};
 use crate::iso2631_1::{self, LimitProfile};
 use crate::iso2631_5;
+use crate::options::Limits;
 use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report};
-use crate::spine::{self, Series, SpineOptions};
+use crate::spine::{self, SeriesSink, SpineOptions};
 
 /// Named in the ISO 2631-5 conventions (see `condition::resample`).
 const RESAMPLER: &str =
@@ -30,10 +31,10 @@ pub struct AssessmentOptions {
     pub gravity_removal: GravityRemoval,
     pub exposure: Exposure,
     pub subject: Subject,
-    /// Keep the full-rate model series (for `--series` and the service's plots).
-    pub keep_series: bool,
     pub spine: SpineOptions,
     pub limits: LimitProfile,
+    /// The name `limits` was chosen by (a custom profile keeps the name of the one it started from).
+    pub limits_name: Limits,
     pub irf: IrfParams,
 }
 
@@ -43,21 +44,16 @@ impl AssessmentOptions {
             gravity_removal: GravityRemoval::default(),
             exposure,
             subject,
-            keep_series: false,
             spine: SpineOptions::default(),
             limits: LimitProfile::default(),
+            limits_name: Limits::default(),
             irf: IrfParams::default(),
         }
     }
 }
 
-#[derive(Clone, Debug)]
-pub struct Assessment {
-    pub report: Report,
-    pub series: Option<Series>,
-}
-
-/// Runs every stage; `progress` receives the completed fraction (0..=1) after each stage.
+/// Runs every stage; `series` (when given) receives the spine model's every output row while it runs;
+/// `progress` receives the completed fraction (0..=1) after each stage.
 ///
 /// Infallible by design: the inputs are parsed types, and a stage that cannot run for this recording
 /// yields a `null` section and a warning rather than failing the others.
@@ -65,8 +61,9 @@ pub fn assess(
     recording: Recording,
     source_warnings: Vec<Warning>,
     options: &AssessmentOptions,
+    mut series: Option<&mut dyn SeriesSink>,
     progress: &mut dyn FnMut(f64),
-) -> Assessment {
+) -> Report {
     let mut warnings = source_warnings;
     warnings.extend(condition::detect_clipping(&recording));
     let conditioned = condition::condition(recording, options.gravity_removal);
@@ -89,44 +86,34 @@ pub fn assess(
     let iso2631_5 = evaluate_iso2631_5(&rec, options, &mut warnings);
     progress(0.45);
 
-    // The IRF's model route needs every L5/S1 force sample; without a series it is accumulated on the fly
-    // so an 8-hour record does not hold 800 MB of model output.
+    // The IRF's model route needs every L5/S1 force sample: accumulated on the fly, as the series holds
+    // it (f32), so an 8-hour record never holds 800 MB of model output and the report is the same with or
+    // without a series sink.
     let peak_seat_z_ms2 = rec
         .axis(Axis::Z)
         .iter()
         .fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
     let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
-    let body_mass = options.subject.body_mass();
-    let simulated = if options.keep_series {
-        spine::simulate(rec.axis(Axis::Z), rec.rate(), body_mass, &options.spine).map(
-            |simulation| {
-                simulation
-                    .series
-                    .l5s1_force_n
-                    .iter()
-                    .for_each(|&f| route.push(f64::from(f)));
-                (simulation.summary, Some(simulation.series))
-            },
-        )
-    } else {
-        // Rounded as the series stores it, so the report is the same with or without a series.
-        spine::simulate_summary(
-            rec.axis(Axis::Z),
-            rec.rate(),
-            body_mass,
-            &options.spine,
-            |f| route.push(f64::from(f as f32)),
-        )
-        .map(|summary| (summary, None))
-    };
-    let (spine_report, series) = match simulated {
-        Ok((summary, series)) => (Some(summary), series),
+    let simulated = spine::simulate_into(
+        rec.axis(Axis::Z),
+        rec.rate(),
+        options.subject.body_mass(),
+        &options.spine,
+        |row| {
+            route.push(f64::from(row[6]));
+            if let Some(sink) = series.as_deref_mut() {
+                sink.push(row);
+            }
+        },
+    );
+    let spine_report = match simulated {
+        Ok(summary) => Some(summary),
         Err(e) => {
             warnings.push(Warning::new(
                 "spine_omitted",
                 format!("spine model not run: {e}"),
             ));
-            (None, None)
+            None
         }
     };
     progress(0.9);
@@ -137,7 +124,7 @@ pub fn assess(
     let irf = irf::report(peak_seat_z_ms2, model_route, &options.subject, &options.irf);
     progress(1.0);
 
-    let report = Report {
+    Report {
         software: concat!("spinedose ", env!("CARGO_PKG_VERSION")).to_string(),
         input: InputSection {
             sample_rate_hz: rec.rate().hz(),
@@ -153,8 +140,7 @@ pub fn assess(
         iso2631_5,
         spine: spine_report,
         irf: Some(irf),
-    };
-    Assessment { report, series }
+    }
 }
 
 /// Below this rate the bilinear weightings lose accuracy near 80 Hz (Wk −3.4 % at 400 Hz, −55 % at 256 Hz),

@@ -9,6 +9,8 @@ pub mod assessment;
 pub mod axes;
 /// Conditioning: DC/gravity removal, anti-aliased resampling, clipping and gravity flags.
 pub mod condition;
+/// Min/max decimation of time series, streaming and on stored points.
+pub mod decimate;
 /// Exposure (daily hours, days per year, working life) and subject (age, body mass) inputs, parsed.
 pub mod exposure;
 /// Reading CSV, telematics JSON and raw f32 recordings into a `Recording`, with located errors.
@@ -19,6 +21,8 @@ pub mod irf;
 pub mod iso2631_1;
 /// ISO 2631-5:2004: lumbar SDOF/RNN responses, peaks, D_k, D_kd, S_ed and R by year.
 pub mod iso2631_5;
+/// The assessment request as clients write it (exposure, subject, options) and its one parser.
+pub mod options;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
 /// The report contract: the JSON object `analyze` prints and the API returns.

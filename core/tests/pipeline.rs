@@ -2,10 +2,12 @@
 //! or unit handling would break: a gravity offset or a change of units must not change any figure.
 
 use spinedose_core::assessment::{AssessmentOptions, assess};
-use spinedose_core::condition::GravityRemoval;
+use spinedose_core::condition::{GravityRemoval, condition};
+use spinedose_core::decimate::{SeriesPoints, decimate};
 use spinedose_core::ingest::{IngestOptions, decode};
 use spinedose_core::report::Report;
-use spinedose_core::{Exposure, G_MS2, Recording, SampleRate, Subject};
+use spinedose_core::spine::{DecimatingSink, SeriesRow, SeriesSink, simulate};
+use spinedose_core::{Axis, Exposure, G_MS2, Recording, SampleRate, Subject};
 
 /// 60 s at 1 kHz: broadband-ish vibration plus a few upward and downward shocks, deterministic.
 fn seat_signal(fs: f64) -> [Vec<f32>; 3] {
@@ -56,7 +58,7 @@ fn options(removal: GravityRemoval) -> AssessmentOptions {
 }
 
 fn report(rec: Recording, removal: GravityRemoval) -> Report {
-    assess(rec, vec![], &options(removal), &mut |_| {}).report
+    assess(rec, vec![], &options(removal), None, &mut |_| {})
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -186,6 +188,7 @@ fn progress_reaches_one_and_never_goes_back() {
         recording(1000.0, 0.0),
         vec![],
         &options(GravityRemoval::Mean),
+        None,
         &mut |p| seen.push(p),
     );
     assert_eq!(seen.last(), Some(&1.0));
@@ -229,17 +232,65 @@ fn a_stage_that_cannot_run_is_null_with_a_warning_not_an_error() {
     assert!(irf.model.is_none(), "no model route without a model run");
 }
 
+/// Collects every row a run streams.
+#[derive(Default)]
+struct Rows(Vec<SeriesRow>);
+
+impl SeriesSink for Rows {
+    fn push(&mut self, row: &SeriesRow) {
+        self.0.push(*row);
+    }
+}
+
 #[test]
-fn keeping_the_series_does_not_change_the_report() {
-    let mut with = options(GravityRemoval::Mean);
-    with.keep_series = true;
-    let a = assess(recording(1000.0, 0.0), vec![], &with, &mut |_| {});
-    let b = assess(
+fn a_series_sink_sees_the_model_series_and_does_not_change_the_report() {
+    let o = options(GravityRemoval::Mean);
+    let mut rows = Rows::default();
+    let with = assess(
         recording(1000.0, 0.0),
         vec![],
-        &options(GravityRemoval::Mean),
+        &o,
+        Some(&mut rows),
         &mut |_| {},
     );
-    assert!(a.series.is_some() && b.series.is_none());
-    assert_eq!(a.report, b.report);
+    let without = assess(recording(1000.0, 0.0), vec![], &o, None, &mut |_| {});
+    assert_eq!(with, without);
+
+    // Second method: the whole series from `simulate` on the same conditioned seat z.
+    let conditioned = condition(recording(1000.0, 0.0), GravityRemoval::Mean).recording;
+    let whole = simulate(
+        conditioned.axis(Axis::Z),
+        conditioned.rate(),
+        o.subject.body_mass(),
+        &o.spine,
+    )
+    .unwrap()
+    .series;
+    assert_eq!(rows.0.len(), whole.len());
+    for (k, row) in rows.0.iter().enumerate() {
+        let expected = whole.row(k).unwrap();
+        for (c, &v) in row.iter().enumerate() {
+            assert_eq!(f64::from(v), expected[c + 1], "row {k} column {c}");
+        }
+    }
+
+    // The decimating sink keeps what decimating the whole stored series keeps.
+    let mut sink = DecimatingSink::new(whole.len(), whole.rate_hz, 500);
+    assess(
+        recording(1000.0, 0.0),
+        vec![],
+        &o,
+        Some(&mut sink),
+        &mut |_| {},
+    );
+    let decimated = sink.finish();
+    let (name, l5s1) = &decimated[6];
+    assert_eq!(*name, "l5s1_force");
+    let full = SeriesPoints {
+        t_s: (0..whole.len()).map(|k| k as f64 / whole.rate_hz).collect(),
+        values: whole.l5s1_force_n.clone(),
+    };
+    assert_eq!(*l5s1, decimate(&full, 500));
+    let max = whole.l5s1_force_n.iter().fold(f32::MIN, |m, &v| m.max(v));
+    assert!(l5s1.values.contains(&max), "the peak survives decimation");
 }

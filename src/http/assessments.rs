@@ -1,12 +1,13 @@
-//! `POST /api/v1/assessments` validates the inputs and queues a job (202 + Location); a full queue is 503
-//! with Retry-After. `GET` shows status, progress and, when done, the report (the same object as
-//! `spinedose analyze` prints).
+//! `POST /api/v1/assessments` parses the request with the same parser as `spinedose analyze` and queues a
+//! job (202 + Location); a full queue is 503 with Retry-After. `GET` shows status, progress and, when done,
+//! the report (the same object as `spinedose analyze` prints).
 
 use super::auth::Tenant;
-use super::error::{ApiError, Problem, ResultExt};
+use super::error::{ApiError, Missing, Problem, ResultExt, job_problem};
+use super::json_body::ApiJson;
 use super::{ApiContext, Page};
-use crate::pipeline::{AssessRequest, SERIES_SIGNALS};
-use crate::series::{SeriesPoints, decimate};
+use crate::ids::{AssessmentId, RecordingId};
+use crate::jobs::Status;
 use crate::store::assessments::{AssessmentFilter, AssessmentRow, Enqueue};
 use axum::Json;
 use axum::extract::{Path, Query, State};
@@ -14,56 +15,58 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use spinedose_core::condition::GravityRemoval;
+use spinedose_core::decimate::{SeriesPoints, decimate};
+use spinedose_core::options::{AssessmentInput, OptionsInput};
+use spinedose_core::spine::{SIGNALS, unit};
 use spinedose_core::{ExposureInput, SubjectInput};
 use utoipa::{IntoParams, ToSchema};
 
-/// Exposure; every field defaults as in the CLI (8 h, 240 days, from age 20 for 45 years).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ExposureBody {
-    pub daily_exposure_h: Option<f64>,
-    pub days_per_year: Option<f64>,
-    pub age_start_years: Option<f64>,
-    /// Whole years.
-    pub exposure_years: Option<f64>,
-}
-
-/// The operator; age defaults to age_start + exposure_years, body mass to 75 kg.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct SubjectBody {
-    pub age_years: Option<f64>,
-    pub body_mass_kg: Option<f64>,
-}
-
-/// What to assess.
+/// What to assess: a stored recording and, all optional with the CLI's defaults, the exposure, the subject
+/// and the options (`spinedose analyze`'s flags in snake_case, with the same value spellings).
 #[derive(Clone, Debug, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewAssessment {
-    pub recording_id: String,
+    pub recording_id: RecordingId,
     #[serde(default)]
-    pub exposure: ExposureBody,
+    pub exposure: ExposureInput,
     #[serde(default)]
-    pub subject: SubjectBody,
+    pub subject: SubjectInput,
     #[serde(default)]
-    pub gravity_removal: GravityRemoval,
+    pub options: OptionsInput,
+    /// Deprecated: round 1's place for `options.gravity_removal` (still read; both given must agree).
+    #[schema(deprecated)]
+    pub gravity_removal: Option<GravityRemoval>,
 }
 
-/// Job state.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, ToSchema, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum Status {
-    Queued,
-    Running,
-    Done,
-    Failed,
+impl NewAssessment {
+    fn input(self) -> Result<(RecordingId, AssessmentInput), ApiError> {
+        let mut options = self.options;
+        match (self.gravity_removal, options.gravity_removal) {
+            (Some(old), Some(new)) if old != new => {
+                return Err(ApiError::InvalidBody {
+                    field: Some("gravity_removal".into()),
+                    detail: "gravity_removal and options.gravity_removal disagree; send options.gravity_removal alone".into(),
+                });
+            }
+            (Some(old), None) => options.gravity_removal = Some(old),
+            _ => {}
+        }
+        Ok((
+            self.recording_id,
+            AssessmentInput {
+                exposure: self.exposure,
+                subject: self.subject,
+                options,
+            },
+        ))
+    }
 }
 
 /// An assessment and, when done, its report.
 #[derive(Clone, Debug, Serialize, ToSchema)]
 pub struct AssessmentView {
-    pub id: String,
-    pub recording_id: String,
+    pub id: AssessmentId,
+    pub recording_id: RecordingId,
     pub status: Status,
     /// 0..1.
     pub progress: f64,
@@ -71,8 +74,8 @@ pub struct AssessmentView {
     pub created_at: String,
     pub started_at: Option<String>,
     pub finished_at: Option<String>,
-    #[schema(value_type = Object)]
-    pub request: serde_json::Value,
+    /// The request with every default written out.
+    pub request: AssessmentInput,
     /// The report when status is done (the same object `spinedose analyze` prints).
     #[schema(value_type = Option<spinedose_core::report::Report>)]
     pub report: Option<Box<serde_json::value::RawValue>>,
@@ -81,37 +84,37 @@ pub struct AssessmentView {
 }
 
 fn view(row: AssessmentRow) -> Result<AssessmentView, ApiError> {
-    let status = match row.status.as_str() {
-        "queued" => Status::Queued,
-        "running" => Status::Running,
-        "done" => Status::Done,
-        _ => Status::Failed,
-    };
-    let parse = |s: &str| serde_json::from_str::<serde_json::Value>(s);
+    let error = row
+        .failure
+        .as_ref()
+        .map(|f| job_problem(f, location(&row.id)));
     Ok(AssessmentView {
+        report: row
+            .report
+            .map(serde_json::value::RawValue::from_string)
+            .transpose()
+            .map_err(|e| ApiError::Internal(format!("stored report: {e}")))?,
         id: row.id,
         recording_id: row.recording_id,
-        status,
+        status: row.status,
         progress: row.progress,
         attempts: row.attempts,
         created_at: row.created_at,
         started_at: row.started_at,
         finished_at: row.finished_at,
-        request: parse(&row.request).map_err(|e| ApiError::Internal(e.to_string()))?,
-        report: row
-            .report
-            .map(serde_json::value::RawValue::from_string)
-            .transpose()
-            .map_err(|e| ApiError::Internal(e.to_string()))?,
-        error: row
-            .error
-            .as_deref()
-            .and_then(|e| serde_json::from_str(e).ok()),
+        request: row.request,
+        error,
     })
 }
 
-fn location(id: &str) -> Option<HeaderValue> {
-    HeaderValue::from_str(&format!("/api/v1/assessments/{id}")).ok()
+fn location(id: &AssessmentId) -> String {
+    format!("/api/v1/assessments/{id}")
+}
+
+/// A path id that is not a UUID names no assessment.
+fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
+    id.parse()
+        .map_err(|_| ApiError::NotFound(Missing::Assessment))
 }
 
 /// Queue an assessment of a recording.
@@ -121,9 +124,11 @@ fn location(id: &str) -> Option<HeaderValue> {
     responses(
         (status = 202, description = "Queued", body = AssessmentView,
          headers(("Location" = String, description = "Path to poll"))),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "An exposure or subject field is out of range", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Not application/json", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "A field is unknown, of the wrong type or out of range (`field` names it)", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "Queue full (see Retry-After)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -131,37 +136,18 @@ fn location(id: &str) -> Option<HeaderValue> {
 pub async fn create(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
-    Json(body): Json<NewAssessment>,
+    ApiJson(body): ApiJson<NewAssessment>,
 ) -> Result<Response, ApiError> {
-    let request = AssessRequest {
-        exposure: ExposureInput {
-            daily_exposure_h: body.exposure.daily_exposure_h,
-            days_per_year: body.exposure.days_per_year,
-            age_start_years: body.exposure.age_start_years,
-            exposure_years: body.exposure.exposure_years,
-        },
-        subject: SubjectInput {
-            age_years: body.subject.age_years,
-            body_mass_kg: body.subject.body_mass_kg,
-        },
-        gravity_removal: body.gravity_removal,
-    };
-    crate::pipeline::validate(&request)
-        .map_err(|e| ApiError::unprocessable(e.to_string(), Some(e.field)))?;
-    let request_json =
-        serde_json::to_string(&request).map_err(|e| ApiError::Internal(e.to_string()))?;
+    let (recording_id, input) = body.input()?;
+    let options = input.parse()?;
+    let request = AssessmentInput::normalized(&options);
     let id = match ctx
         .store
-        .enqueue_assessment(
-            &tenant,
-            &body.recording_id,
-            &request_json,
-            ctx.config.max_queued,
-        )
+        .enqueue_assessment(&tenant, &recording_id, &request, ctx.config.max_queued)
         .await?
     {
         Enqueue::Queued(id) => id,
-        Enqueue::NoSuchRecording => return Err(ApiError::NotFound("recording")),
+        Enqueue::NoSuchRecording => return Err(ApiError::NotFound(Missing::Recording)),
         Enqueue::QueueFull => return Err(ApiError::QueueFull { retry_after_s: 5 }),
     };
     ctx.jobs_notify.notify_one();
@@ -169,9 +155,9 @@ pub async fn create(
         .store
         .assessment(&tenant, &id)
         .await
-        .or_not_found("assessment")?;
+        .or_not_found(Missing::Assessment)?;
     let mut response = (StatusCode::ACCEPTED, Json(view(row)?)).into_response();
-    if let Some(loc) = location(&id) {
+    if let Ok(loc) = HeaderValue::from_str(&location(&id)) {
         response.headers_mut().insert(header::LOCATION, loc);
     }
     Ok(response)
@@ -182,9 +168,9 @@ pub async fn create(
     get, path = "/api/v1/assessments/{id}", tag = "assessments",
     params(("id" = String, Path, description = "Assessment id")),
     responses(
-        (status = 200, body = AssessmentView),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
-        (status = 404, body = Problem, content_type = "application/problem+json"),
+        (status = 200, description = "The assessment", body = AssessmentView),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such assessment for this tenant", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -195,9 +181,9 @@ pub async fn get(
 ) -> Result<Json<AssessmentView>, ApiError> {
     let row = ctx
         .store
-        .assessment(&tenant, &id)
+        .assessment(&tenant, &assessment_id(&id)?)
         .await
-        .or_not_found("assessment")?;
+        .or_not_found(Missing::Assessment)?;
     Ok(Json(view(row)?))
 }
 
@@ -213,6 +199,7 @@ pub struct ListAssessmentsQuery {
     pub vehicle_id: Option<String>,
     pub cursor: Option<String>,
     /// Page size, 1..=500 (default 50).
+    #[param(minimum = 1, maximum = 500)]
     pub limit: Option<u32>,
 }
 
@@ -221,8 +208,9 @@ pub struct ListAssessmentsQuery {
     get, path = "/api/v1/assessments", tag = "assessments",
     params(ListAssessmentsQuery),
     responses(
-        (status = 200, body = Page<AssessmentView>),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
+        (status = 200, description = "One page of assessments", body = Page<AssessmentView>),
+        (status = 400, description = "A query parameter does not parse", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -231,17 +219,8 @@ pub async fn list(
     Tenant(tenant): Tenant,
     Query(q): Query<ListAssessmentsQuery>,
 ) -> Result<Json<Page<AssessmentView>>, ApiError> {
-    let status = q.status.map(|s| {
-        match s {
-            Status::Queued => "queued",
-            Status::Running => "running",
-            Status::Done => "done",
-            Status::Failed => "failed",
-        }
-        .to_owned()
-    });
     let filter = AssessmentFilter {
-        status,
+        status: q.status,
         recording_id: q.recording_id,
         operator_id: q.operator_id,
         vehicle_id: q.vehicle_id,
@@ -251,7 +230,7 @@ pub async fn list(
     let (rows, more) = ctx.store.list_assessments(&tenant, &filter).await?;
     let items = rows.into_iter().map(view).collect::<Result<Vec<_>, _>>()?;
     let next_cursor = if more {
-        items.last().map(|a| a.id.clone())
+        items.last().map(|a| a.id.to_string())
     } else {
         None
     };
@@ -262,8 +241,8 @@ pub async fn list(
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct SeriesQuery {
-    /// Most points returned (min/max decimation), 2..=10000, default 2000.
-    pub max_points: Option<usize>,
+    /// Most points returned (min/max decimation), 2..=10000, default 2000; other values are clamped.
+    pub max_points: Option<u64>,
 }
 
 /// A model time series, min/max decimated.
@@ -283,26 +262,25 @@ pub async fn load_series(
     id: &str,
     signal: &str,
 ) -> Result<SeriesPoints, ApiError> {
-    if !SERIES_SIGNALS.contains(&signal) {
-        return Err(ApiError::NotFound("series signal"));
+    if !SIGNALS.contains(&signal) {
+        return Err(ApiError::NotFound(Missing::SeriesSignal));
     }
+    let id = assessment_id(id)?;
     let row = ctx
         .store
-        .assessment(tenant, id)
+        .assessment(tenant, &id)
         .await
-        .or_not_found("assessment")?;
-    if row.status != "done" {
-        return Err(ApiError::Conflict(format!(
-            "the assessment is {}; series exist once it is done",
-            row.status
-        )));
+        .or_not_found(Missing::Assessment)?;
+    if row.status != Status::Done {
+        return Err(ApiError::AssessmentNotDone {
+            status: row.status,
+            what: "series",
+        });
     }
-    let json = ctx
-        .store
-        .assessment_series(tenant, id, signal)
+    ctx.store
+        .assessment_series(tenant, &id, signal)
         .await
-        .or_not_found("series signal")?;
-    serde_json::from_str(&json).map_err(|e| ApiError::Internal(e.to_string()))
+        .or_not_found(Missing::SeriesSignal)
 }
 
 /// A model time series of a done assessment (`seat_z`, `pelvis_z`, `lower_torso_z`, `upper_torso_z`,
@@ -311,9 +289,10 @@ pub async fn load_series(
     get, path = "/api/v1/assessments/{id}/series/{signal}", tag = "assessments",
     params(("id" = String, Path), ("signal" = String, Path, description = "Signal name"), SeriesQuery),
     responses(
-        (status = 200, body = SeriesView),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
-        (status = 404, body = Problem, content_type = "application/problem+json"),
+        (status = 200, description = "The decimated signal", body = SeriesView),
+        (status = 400, description = "A query parameter does not parse", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such assessment or signal", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "Not done yet", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -325,15 +304,10 @@ pub async fn series(
     Query(q): Query<SeriesQuery>,
 ) -> Result<Json<SeriesView>, ApiError> {
     let points = load_series(&ctx, &tenant, &id, &signal).await?;
-    let max_points = q.max_points.unwrap_or(2000).clamp(2, 10_000);
-    let unit = if signal.ends_with("_force") {
-        "N"
-    } else {
-        "m/s2"
-    };
+    let max_points = q.max_points.unwrap_or(2000).clamp(2, 10_000) as usize;
     Ok(Json(SeriesView {
+        unit: unit(&signal).into(),
         signal,
-        unit: unit.into(),
         points: decimate(&points, max_points),
     }))
 }

@@ -1,10 +1,12 @@
-//! One error enum for the HTTP layer, and the one place errors become RFC 9457 problem+json responses.
+//! One error enum for the HTTP layer, and the one place problem+json documents are built (RFC 9457).
 //!
 //! Handlers return `ApiError`; its `IntoResponse` attaches a [`ProblemDraft`] to the response, and the
 //! [`render_problems`] middleware (which knows the request path) writes the body with `instance`. The same
-//! middleware turns every other error response (axum's extractor rejections, unknown routes, 405, the body
-//! limit's 413, a caught panic's 500) into a problem document, so no client ever sees text/plain errors.
+//! middleware turns every other error response (axum's rejections, unknown routes, 405, the body limit's 413,
+//! a caught panic's 500) into a problem document, so no client ever sees text/plain errors. A failed job's
+//! [`JobFailure`] becomes its problem document here too ([`job_problem`]).
 
+use crate::jobs::{FailureKind, JobFailure};
 use crate::store::StoreError;
 use axum::body::Body;
 use axum::extract::Request;
@@ -12,17 +14,151 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
+use spinedose_core::ExposureError;
+use spinedose_core::ingest::{IngestError, IngestErrorKind};
 
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
+/// The stable, machine-readable reason of a problem (`code`); clients match on it, people read `detail`.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize, utoipa::ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ProblemCode {
+    // The request
+    /// No or an unknown/revoked API key.
+    Unauthorized,
+    /// No route at this path.
+    NotFound,
+    /// The route exists but not with this method.
+    MethodNotAllowed,
+    /// The request is malformed (e.g. a multipart body that does not parse).
+    BadRequest,
+    /// A query parameter is invalid (`field` names it).
+    InvalidQuery,
+    /// The JSON body is not valid JSON.
+    MalformedBody,
+    /// The JSON body does not match the schema: unknown field, wrong type or value (`field` names it).
+    InvalidBody,
+    /// An exposure or subject value is out of range (`field` names it).
+    InvalidInput,
+    /// The body is larger than the upload limit.
+    PayloadTooLarge,
+    /// The content type is not accepted here.
+    UnsupportedMediaType,
+    /// An `Idempotency-Key` was used before with a different request.
+    IdempotencyKeyReused,
+    /// The job queue is full (see `Retry-After`).
+    QueueFull,
+    // Rows that do not exist for this tenant
+    UnknownRecording,
+    UnknownAssessment,
+    UnknownSeriesSignal,
+    UnknownPlot,
+    /// The plot needs a report section that is `null` for this recording.
+    SectionUnavailable,
+    // State
+    /// Assessments refer to the recording, so it cannot be deleted.
+    RecordingInUse,
+    /// Series and plots exist once the assessment is done.
+    AssessmentNotDone,
+    // A recording that does not decode (with `line`, `column`, `field` where the decoder could say)
+    /// The upload ended before its end (the connection dropped).
+    UploadInterrupted,
+    Empty,
+    TruncatedRow,
+    NonNumericCell,
+    NonFinite,
+    BadTimestamp,
+    DuplicateTimestamp,
+    NonMonotonicTime,
+    TimestampGap,
+    TimestampJitter,
+    SampleRateRequired,
+    SampleRateMismatch,
+    InvalidSampleRate,
+    MissingColumns,
+    UnknownUnits,
+    /// The recording's JSON is malformed or of the wrong shape.
+    InvalidJson,
+    PartialSample,
+    LineTooLong,
+    UnknownFormat,
+    // A failed assessment
+    /// The stored request no longer parses or validates.
+    InvalidStoredRequest,
+    /// The computation panicked (a defect; reported, not retried).
+    ComputationPanicked,
+    /// The job was started `max_attempts` times without finishing.
+    AttemptsExhausted,
+    /// Anything else on the server's side.
+    Internal,
+}
+
+impl ProblemCode {
+    /// The problem `type` (`/problems/<kind>`): the broad kind round 1 already sent, which `code` refines.
+    fn kind(self) -> &'static str {
+        use ProblemCode::*;
+        match self {
+            Unauthorized => "unauthorized",
+            NotFound | UnknownRecording | UnknownAssessment | UnknownSeriesSignal | UnknownPlot
+            | SectionUnavailable => "not-found",
+            MethodNotAllowed => "method-not-allowed",
+            BadRequest | InvalidQuery | MalformedBody | UploadInterrupted => "bad-request",
+            InvalidBody | InvalidInput => "validation",
+            PayloadTooLarge => "payload-too-large",
+            UnsupportedMediaType => "unsupported-media-type",
+            IdempotencyKeyReused => "idempotency-key-reused",
+            QueueFull => "queue-full",
+            RecordingInUse | AssessmentNotDone => "conflict",
+            Empty | TruncatedRow | NonNumericCell | NonFinite | BadTimestamp
+            | DuplicateTimestamp | NonMonotonicTime | TimestampGap | TimestampJitter
+            | SampleRateRequired | SampleRateMismatch | InvalidSampleRate | MissingColumns
+            | UnknownUnits | InvalidJson | PartialSample | LineTooLong | UnknownFormat => {
+                "invalid-recording"
+            }
+            InvalidStoredRequest => "assessment-failed",
+            AttemptsExhausted => "attempts-exhausted",
+            ComputationPanicked | Internal => "internal",
+        }
+    }
+}
+
+impl From<IngestErrorKind> for ProblemCode {
+    fn from(kind: IngestErrorKind) -> Self {
+        match kind {
+            IngestErrorKind::Empty => Self::Empty,
+            IngestErrorKind::Io => Self::UploadInterrupted,
+            IngestErrorKind::TruncatedRow => Self::TruncatedRow,
+            IngestErrorKind::NotANumber => Self::NonNumericCell,
+            IngestErrorKind::NonFinite => Self::NonFinite,
+            IngestErrorKind::BadTimestamp => Self::BadTimestamp,
+            IngestErrorKind::DuplicateTimestamp => Self::DuplicateTimestamp,
+            IngestErrorKind::NonMonotonicTime => Self::NonMonotonicTime,
+            IngestErrorKind::TimestampGap => Self::TimestampGap,
+            IngestErrorKind::TimestampJitter => Self::TimestampJitter,
+            IngestErrorKind::SampleRateRequired => Self::SampleRateRequired,
+            IngestErrorKind::SampleRateMismatch => Self::SampleRateMismatch,
+            IngestErrorKind::InvalidSampleRate => Self::InvalidSampleRate,
+            IngestErrorKind::MissingColumns => Self::MissingColumns,
+            IngestErrorKind::UnknownUnits => Self::UnknownUnits,
+            IngestErrorKind::InvalidJson => Self::InvalidJson,
+            IngestErrorKind::PartialSample => Self::PartialSample,
+            IngestErrorKind::LineTooLong => Self::LineTooLong,
+            IngestErrorKind::UnknownFormat => Self::UnknownFormat,
+        }
+    }
+}
+
 /// RFC 9457 problem details; `line`, `column` and `field` locate a bad upload or request field.
-#[derive(Clone, Debug, Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[derive(Clone, Debug, Serialize, utoipa::ToSchema)]
 pub struct Problem {
-    /// A URI reference naming the kind of problem (`/problems/<kind>`).
+    /// A URI reference naming the broad kind of problem (`/problems/<kind>`); `code` is the precise reason.
     #[serde(rename = "type")]
     pub type_: String,
     pub title: String,
     pub status: u16,
+    pub code: ProblemCode,
     pub detail: String,
     /// The request path the problem occurred on.
     pub instance: String,
@@ -34,39 +170,76 @@ pub struct Problem {
     pub field: Option<String>,
 }
 
+impl Problem {
+    fn new(status: StatusCode, code: ProblemCode, detail: String) -> Self {
+        Self {
+            type_: format!("/problems/{}", code.kind()),
+            title: status.canonical_reason().unwrap_or("Error").to_owned(),
+            status: status.as_u16(),
+            code,
+            detail,
+            instance: String::new(),
+            line: None,
+            column: None,
+            field: None,
+        }
+    }
+}
+
 /// A problem before its `instance` is known (carried as a response extension).
 #[derive(Clone, Debug)]
 pub struct ProblemDraft(pub Problem);
+
+/// A row that does not exist (for this tenant).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Missing {
+    Recording,
+    Assessment,
+    SeriesSignal,
+    Plot,
+    /// A report section a plot needs is `null`.
+    Section(&'static str),
+}
 
 /// Everything a handler can fail with.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
     #[error("missing or invalid API key: send `Authorization: Bearer <key>`")]
     Unauthorized,
-    #[error("no {0} with this id")]
-    NotFound(&'static str),
+    #[error("{}", missing_detail(*.0))]
+    NotFound(Missing),
     #[error("{detail}")]
-    BadRequest {
-        detail: String,
+    BadRequest { detail: String },
+    /// A query parameter that does not parse.
+    #[error("{detail}")]
+    InvalidQuery { field: String, detail: String },
+    #[error("the request body is not valid JSON: {detail}")]
+    InvalidJson { detail: String },
+    /// A JSON body that does not match its schema; `field` is the path (`options.integrator`).
+    #[error("{detail}")]
+    InvalidBody {
         field: Option<String>,
+        detail: String,
     },
-    #[error("the upload exceeds the limit of {limit_mb} MiB")]
-    PayloadTooLarge { limit_mb: u64 },
+    #[error("{0}")]
+    InvalidInput(ExposureError),
+    #[error("{0}")]
+    InvalidRecording(IngestError),
+    #[error("the upload exceeds the limit of {} MiB", .limit_bytes / (1024 * 1024))]
+    PayloadTooLarge { limit_bytes: u64 },
     #[error(
         "unsupported content type {0:?}: send text/csv, application/json, application/octet-stream or multipart/form-data"
     )]
     UnsupportedMediaType(String),
-    #[error("{detail}")]
-    Unprocessable {
-        detail: String,
-        field: Option<String>,
-        line: Option<u64>,
-        column: Option<u64>,
-    },
     #[error("this Idempotency-Key was used before with a different request")]
     IdempotencyKeyReused,
-    #[error("{0}")]
-    Conflict(String),
+    #[error("{n} assessment(s) refer to this recording; it cannot be deleted while they exist")]
+    RecordingInUse { n: i64 },
+    #[error("the assessment is {status}; {what} exist once it is done")]
+    AssessmentNotDone {
+        status: crate::jobs::Status,
+        what: &'static str,
+    },
     #[error("the job queue is full; retry later")]
     QueueFull { retry_after_s: u32 },
     #[error("internal error")]
@@ -75,63 +248,90 @@ pub enum ApiError {
     Internal(String),
 }
 
-impl ApiError {
-    pub fn unprocessable(detail: impl Into<String>, field: Option<&str>) -> Self {
-        Self::Unprocessable {
-            detail: detail.into(),
-            field: field.map(str::to_owned),
-            line: None,
-            column: None,
-        }
+fn missing_detail(m: Missing) -> String {
+    match m {
+        Missing::Recording => "no recording with this id".into(),
+        Missing::Assessment => "no assessment with this id".into(),
+        Missing::SeriesSignal => "no series signal of this name".into(),
+        Missing::Plot => "no plot of this name".into(),
+        Missing::Section(s) => format!("the report's {s} section is null for this recording"),
     }
+}
 
+impl ApiError {
     fn status(&self) -> StatusCode {
         match self {
             Self::Unauthorized => StatusCode::UNAUTHORIZED,
             Self::NotFound(_) => StatusCode::NOT_FOUND,
-            Self::BadRequest { .. } => StatusCode::BAD_REQUEST,
+            Self::BadRequest { .. } | Self::InvalidQuery { .. } | Self::InvalidJson { .. } => {
+                StatusCode::BAD_REQUEST
+            }
+            Self::InvalidRecording(e) if e.kind == IngestErrorKind::Io => StatusCode::BAD_REQUEST,
+            Self::InvalidBody { .. }
+            | Self::InvalidInput(_)
+            | Self::InvalidRecording(_)
+            | Self::IdempotencyKeyReused => StatusCode::UNPROCESSABLE_ENTITY,
             Self::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             Self::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
-            Self::Unprocessable { .. } | Self::IdempotencyKeyReused => {
-                StatusCode::UNPROCESSABLE_ENTITY
-            }
-            Self::Conflict(_) => StatusCode::CONFLICT,
+            Self::RecordingInUse { .. } | Self::AssessmentNotDone { .. } => StatusCode::CONFLICT,
             Self::QueueFull { .. } => StatusCode::SERVICE_UNAVAILABLE,
             Self::Store(_) | Self::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
 
-    fn kind(&self) -> &'static str {
+    fn code(&self) -> ProblemCode {
         match self {
-            Self::Unauthorized => "unauthorized",
-            Self::NotFound(_) => "not-found",
-            Self::BadRequest { .. } => "bad-request",
-            Self::PayloadTooLarge { .. } => "payload-too-large",
-            Self::UnsupportedMediaType(_) => "unsupported-media-type",
-            Self::Unprocessable { line: Some(_), .. } => "invalid-recording",
-            Self::Unprocessable { .. } => "validation",
-            Self::IdempotencyKeyReused => "idempotency-key-reused",
-            Self::Conflict(_) => "conflict",
-            Self::QueueFull { .. } => "queue-full",
-            Self::Store(_) | Self::Internal(_) => "internal",
+            Self::Unauthorized => ProblemCode::Unauthorized,
+            Self::NotFound(m) => match m {
+                Missing::Recording => ProblemCode::UnknownRecording,
+                Missing::Assessment => ProblemCode::UnknownAssessment,
+                Missing::SeriesSignal => ProblemCode::UnknownSeriesSignal,
+                Missing::Plot => ProblemCode::UnknownPlot,
+                Missing::Section(_) => ProblemCode::SectionUnavailable,
+            },
+            Self::BadRequest { .. } => ProblemCode::BadRequest,
+            Self::InvalidQuery { .. } => ProblemCode::InvalidQuery,
+            Self::InvalidJson { .. } => ProblemCode::MalformedBody,
+            Self::InvalidBody { .. } => ProblemCode::InvalidBody,
+            Self::InvalidInput(_) => ProblemCode::InvalidInput,
+            Self::InvalidRecording(e) => e.kind.into(),
+            Self::PayloadTooLarge { .. } => ProblemCode::PayloadTooLarge,
+            Self::UnsupportedMediaType(_) => ProblemCode::UnsupportedMediaType,
+            Self::IdempotencyKeyReused => ProblemCode::IdempotencyKeyReused,
+            Self::RecordingInUse { .. } => ProblemCode::RecordingInUse,
+            Self::AssessmentNotDone { .. } => ProblemCode::AssessmentNotDone,
+            Self::QueueFull { .. } => ProblemCode::QueueFull,
+            Self::Store(_) | Self::Internal(_) => ProblemCode::Internal,
         }
+    }
+
+    fn problem(&self) -> Problem {
+        let mut p = Problem::new(self.status(), self.code(), self.to_string());
+        match self {
+            Self::InvalidQuery { field, .. } => p.field = Some(field.clone()),
+            Self::InvalidBody { field, .. } => p.field = field.clone(),
+            Self::InvalidInput(e) => p.field = Some(e.field.to_owned()),
+            Self::InvalidRecording(e) => {
+                p.detail = e.to_string();
+                p.line = e.line;
+                p.column = e.column;
+                p.field = e.field.clone();
+            }
+            _ => {}
+        }
+        p
     }
 }
 
-fn title(status: StatusCode) -> String {
-    status.canonical_reason().unwrap_or("Error").to_owned()
+impl From<IngestError> for ApiError {
+    fn from(e: IngestError) -> Self {
+        Self::InvalidRecording(e)
+    }
 }
 
-fn draft(status: StatusCode, kind: &str, detail: String) -> Problem {
-    Problem {
-        type_: format!("/problems/{kind}"),
-        title: title(status),
-        status: status.as_u16(),
-        detail,
-        instance: String::new(),
-        line: None,
-        column: None,
-        field: None,
+impl From<ExposureError> for ApiError {
+    fn from(e: ExposureError) -> Self {
+        Self::InvalidInput(e)
     }
 }
 
@@ -143,21 +343,7 @@ impl IntoResponse for ApiError {
             Self::Internal(detail) => tracing::error!(error = %detail, "internal error"),
             _ => {}
         }
-        let mut p = draft(status, self.kind(), self.to_string());
-        match &self {
-            Self::BadRequest { field, .. } => p.field = field.clone(),
-            Self::Unprocessable {
-                field,
-                line,
-                column,
-                ..
-            } => {
-                p.field = field.clone();
-                p.line = *line;
-                p.column = *column;
-            }
-            _ => {}
-        }
+        let problem = self.problem();
         let mut response = status.into_response();
         if let Self::Unauthorized = self {
             response
@@ -169,22 +355,45 @@ impl IntoResponse for ApiError {
         {
             response.headers_mut().insert(header::RETRY_AFTER, v);
         }
-        response.extensions_mut().insert(ProblemDraft(p));
+        response.extensions_mut().insert(ProblemDraft(problem));
         response
     }
 }
 
-fn kind_for(status: StatusCode) -> &'static str {
+/// The problem document of a failed job, as its assessment's `error`.
+pub fn job_problem(failure: &JobFailure, instance: String) -> Problem {
+    let (status, code) = match failure.kind {
+        FailureKind::InvalidStoredRequest => (
+            StatusCode::UNPROCESSABLE_ENTITY,
+            ProblemCode::InvalidStoredRequest,
+        ),
+        FailureKind::ComputationPanicked => (
+            StatusCode::INTERNAL_SERVER_ERROR,
+            ProblemCode::ComputationPanicked,
+        ),
+        FailureKind::AttemptsExhausted => (
+            StatusCode::INTERNAL_SERVER_ERROR,
+            ProblemCode::AttemptsExhausted,
+        ),
+        FailureKind::Internal => (StatusCode::INTERNAL_SERVER_ERROR, ProblemCode::Internal),
+    };
+    Problem {
+        instance,
+        ..Problem::new(status, code, failure.detail.clone())
+    }
+}
+
+/// The code of an error response that no handler described (axum rejections, fallbacks, layers).
+fn code_for(status: StatusCode) -> ProblemCode {
     match status.as_u16() {
-        400 => "bad-request",
-        401 => "unauthorized",
-        404 => "not-found",
-        405 => "method-not-allowed",
-        413 => "payload-too-large",
-        415 => "unsupported-media-type",
-        422 => "validation",
-        500 => "internal",
-        _ => "error",
+        400 => ProblemCode::BadRequest,
+        401 => ProblemCode::Unauthorized,
+        404 => ProblemCode::NotFound,
+        405 => ProblemCode::MethodNotAllowed,
+        413 => ProblemCode::PayloadTooLarge,
+        415 => ProblemCode::UnsupportedMediaType,
+        422 => ProblemCode::InvalidBody,
+        _ => ProblemCode::Internal,
     }
 }
 
@@ -210,12 +419,11 @@ pub async fn render_problems(request: Request, next: Next) -> Response {
                 .unwrap_or_default();
             let detail = String::from_utf8_lossy(&text).trim().to_owned();
             let detail = if detail.is_empty() {
-                title(status)
+                status.canonical_reason().unwrap_or("Error").to_owned()
             } else {
                 detail
             };
-            // axum reports JSON that does not match the schema as 422 and bad syntax as 400: keep them.
-            draft(status, kind_for(status), detail)
+            Problem::new(status, code_for(status), detail)
         }
     };
     problem.instance = instance;
@@ -240,12 +448,12 @@ pub fn panic_response(panic: Box<dyn std::any::Any + Send + 'static>) -> Respons
 
 /// Short `map_err`s for handlers.
 pub trait ResultExt<T> {
-    /// A missing row is a 404 naming `what`.
-    fn or_not_found(self, what: &'static str) -> Result<T, ApiError>;
+    /// A missing row is a 404 naming what is missing.
+    fn or_not_found(self, what: Missing) -> Result<T, ApiError>;
 }
 
 impl<T> ResultExt<T> for Result<Option<T>, StoreError> {
-    fn or_not_found(self, what: &'static str) -> Result<T, ApiError> {
+    fn or_not_found(self, what: Missing) -> Result<T, ApiError> {
         self?.ok_or(ApiError::NotFound(what))
     }
 }

@@ -7,6 +7,8 @@ pub mod assessments;
 pub mod auth;
 /// `ApiError` and the single place errors become problem+json.
 pub mod error;
+/// `ApiJson<T>`: JSON bodies whose refusals are problems naming the field.
+pub mod json_body;
 /// The OpenAPI document, the router built from annotated handlers, Swagger UI.
 pub mod openapi;
 /// `/healthz`, `/readyz`, `/metrics`, and the HTTP latency middleware.
@@ -17,6 +19,8 @@ pub mod plots;
 pub mod recordings;
 /// The dashboard's files, embedded in the binary.
 pub mod static_files;
+/// The upload bridge: body chunks into the decoder on a blocking thread, hashed, bounded.
+pub mod upload;
 
 use crate::config::ServeConfig;
 use crate::store::Store;

@@ -31,12 +31,18 @@ pub async fn readyz(State(ctx): State<ApiContext>) -> Result<&'static str, ApiEr
 ))]
 pub async fn metrics(State(ctx): State<ApiContext>) -> Result<Response, ApiError> {
     let counts = ctx.store.jobs_by_status().await?;
-    for state in ["queued", "running", "done", "failed"] {
+    use crate::jobs::Status;
+    for state in [
+        Status::Queued,
+        Status::Running,
+        Status::Done,
+        Status::Failed,
+    ] {
         let n = counts
             .iter()
-            .find(|(s, _)| s == state)
+            .find(|(s, _)| *s == state)
             .map_or(0, |(_, n)| *n);
-        metrics::gauge!("spinedose_jobs", "state" => state).set(n as f64);
+        metrics::gauge!("spinedose_jobs", "state" => state.as_str()).set(n as f64);
     }
     let mut response = ctx.metrics.render().into_response();
     response.headers_mut().insert(

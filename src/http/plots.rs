@@ -4,11 +4,15 @@
 use super::ApiContext;
 use super::assessments::load_series;
 use super::auth::Tenant;
-use super::error::{ApiError, Problem, ResultExt};
+use super::error::{ApiError, Missing, Problem, ResultExt};
+use crate::ids::AssessmentId;
 use axum::extract::{Path, State};
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use plotters::prelude::*;
+use spinedose_core::irf::ENDURANCE_LIMIT_PERCENT;
+use spinedose_core::iso2631_5::risk::{R_HIGH, R_LOW};
+use spinedose_core::report::Report;
 
 /// A horizontal reference line: value, label, colour.
 struct Band {
@@ -89,21 +93,6 @@ fn line_svg(
     Ok(svg)
 }
 
-fn report_points(report: &serde_json::Value, path: &[&str], x: &str, y: &str) -> Vec<(f64, f64)> {
-    let mut v = report;
-    for key in path {
-        v = &v[*key];
-    }
-    v.as_array()
-        .map(|items| {
-            items
-                .iter()
-                .filter_map(|p| Some((p[x].as_f64()?, p[y].as_f64()?)))
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
 /// An SVG plot of a done assessment: `seat_acceleration`, `l5s1_force`, `seat_force`, `r_by_year`
 /// (with the ISO 2631-5 R bands 0.8 and 1.2), `irf_curve` (with the 30 % line).
 #[utoipa::path(
@@ -111,8 +100,8 @@ fn report_points(report: &serde_json::Value, path: &[&str], x: &str, y: &str) ->
     params(("id" = String, Path), ("name" = String, Path, description = "Plot name with `.svg`, e.g. `r_by_year.svg`")),
     responses(
         (status = 200, description = "SVG image", body = String, content_type = "image/svg+xml"),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
-        (status = 404, body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such assessment or plot, or its report section is null", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "Not done yet", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -124,13 +113,13 @@ pub async fn plot(
 ) -> Result<Response, ApiError> {
     let name = file
         .strip_suffix(".svg")
-        .ok_or(ApiError::NotFound("plot"))?;
+        .ok_or(ApiError::NotFound(Missing::Plot))?;
     let series_plot = match name {
         "seat_acceleration" => Some(("seat_z", "Seat acceleration z", "m/s²")),
         "l5s1_force" => Some(("l5s1_force", "L5/S1 force", "N")),
         "seat_force" => Some(("seat_force", "Seat force", "N")),
         "r_by_year" | "irf_curve" => None,
-        _ => return Err(ApiError::NotFound("plot")),
+        _ => return Err(ApiError::NotFound(Missing::Plot)),
     };
     let svg = if let Some((signal, title, unit)) = series_plot {
         let s = load_series(&ctx, &tenant, &id, signal).await?;
@@ -142,35 +131,25 @@ pub async fn plot(
             .collect();
         line_svg(title, "t (s)", unit, &points, &[])
     } else {
-        let row = ctx
-            .store
-            .assessment(&tenant, &id)
-            .await
-            .or_not_found("assessment")?;
-        let report: serde_json::Value = match row.report.as_deref() {
-            Some(r) => serde_json::from_str(r).map_err(|e| ApiError::Internal(e.to_string()))?,
-            None => {
-                return Err(ApiError::Conflict(format!(
-                    "the assessment is {}; plots exist once it is done",
-                    row.status
-                )));
-            }
-        };
+        let report = done_report(&ctx, &tenant, &id).await?;
         if name == "r_by_year" {
-            let points = report_points(&report, &["iso2631_5", "r_by_year"], "year", "r");
-            if points.is_empty() {
-                return Err(ApiError::NotFound(
-                    "ISO 2631-5 section (null in this report)",
-                ));
-            }
+            let section = report
+                .iso2631_5
+                .as_ref()
+                .ok_or(ApiError::NotFound(Missing::Section("iso2631_5")))?;
+            let points: Vec<(f64, f64)> = section
+                .r_by_year
+                .iter()
+                .map(|y| (f64::from(y.year), y.r))
+                .collect();
             let bands = [
                 Band {
-                    y: 0.8,
+                    y: R_LOW,
                     label: "R = 0.8 (moderate)",
                     color: RGBColor(230, 160, 0),
                 },
                 Band {
-                    y: 1.2,
+                    y: R_HIGH,
                     label: "R = 1.2 (high)",
                     color: RED,
                 },
@@ -183,18 +162,19 @@ pub async fn plot(
                 &bands,
             )
         } else {
-            let points = report_points(
-                &report,
-                &["irf", "seat", "curve"],
-                "acceleration_ms2",
-                "percent",
-            );
-            if points.is_empty() {
-                return Err(ApiError::NotFound("IRF curve (null in this report)"));
-            }
+            let curve = report
+                .irf
+                .as_ref()
+                .map(|irf| &irf.seat.curve)
+                .filter(|c| !c.is_empty())
+                .ok_or(ApiError::NotFound(Missing::Section("irf")))?;
+            let points: Vec<(f64, f64)> = curve
+                .iter()
+                .map(|p| (p.acceleration_ms2, p.percent))
+                .collect();
             let bands = [Band {
-                y: 30.0,
-                label: "30 %",
+                y: ENDURANCE_LIMIT_PERCENT,
+                label: "30 % (endurance limit)",
                 color: RED,
             }];
             line_svg(
@@ -213,4 +193,24 @@ pub async fn plot(
         HeaderValue::from_static("image/svg+xml"),
     );
     Ok(response)
+}
+
+/// The typed report of a done assessment.
+async fn done_report(ctx: &ApiContext, tenant: &str, id: &str) -> Result<Report, ApiError> {
+    let id: AssessmentId = id
+        .parse()
+        .map_err(|_| ApiError::NotFound(Missing::Assessment))?;
+    let row = ctx
+        .store
+        .assessment(tenant, &id)
+        .await
+        .or_not_found(Missing::Assessment)?;
+    match row.report.as_deref() {
+        Some(json) => serde_json::from_str(json)
+            .map_err(|e| ApiError::Internal(format!("stored report of {id}: {e}"))),
+        None => Err(ApiError::AssessmentNotDone {
+            status: row.status,
+            what: "plots",
+        }),
+    }
 }

@@ -1,24 +1,25 @@
-//! `POST /api/v1/recordings` streams the body (or the multipart `file` part) through a channel into the
-//! decoder on a blocking thread, hashing it on the way for `Idempotency-Key`, then stores the recording in
-//! chunks in one write transaction. `DELETE` refuses (409) while assessments refer to the recording:
-//! their reports would lose their input.
+//! `POST /api/v1/recordings` streams the body (or the multipart `file` part) into the decoder (see
+//! [`super::upload`]) and stores the recording in chunks in one write transaction. `DELETE` refuses (409)
+//! while assessments refer to the recording: their reports would lose their input.
 
 use super::auth::Tenant;
-use super::error::{ApiError, Problem, ResultExt};
+use super::error::{ApiError, Missing, Problem, ResultExt};
+use super::upload::Feeder;
 use super::{ApiContext, Page};
-use crate::pipeline::{self, DecodeFailure, DecodeRequest, DecodedUpload};
-use crate::store::recordings::{Inserted, Labels, NewRecording, RecordingFilter};
-use crate::store::{new_id, now_rfc3339};
+use crate::ids::RecordingId;
+use crate::store::recordings::{
+    Deleted, Idempotency, Inserted, Labels, RecordingFilter, RecordingMeta,
+};
 use axum::Json;
-use axum::body::Bytes;
 use axum::extract::{FromRequest, Multipart, Path, Query, Request, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use futures_util::StreamExt;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
-use std::io::Read;
-use tokio::sync::mpsc;
+use spinedose_core::ingest::{AxisMap, Format, IngestOptions, SourceInfo, Units};
+use spinedose_core::{SampleRate, Warning, Xyz};
+use std::str::FromStr;
 use utoipa::{IntoParams, ToSchema};
 
 /// Decoding options and labels of an upload (query string).
@@ -42,39 +43,89 @@ pub struct UploadQuery {
     pub measured_at: Option<String>,
 }
 
-/// A warning that did not stop decoding.
-#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
-pub struct WarningView {
-    pub code: String,
-    pub message: String,
+fn query_value<T: FromStr>(field: &str, value: Option<&str>) -> Result<Option<T>, ApiError>
+where
+    T::Err: std::fmt::Display,
+{
+    value
+        .map(|v| {
+            v.parse::<T>().map_err(|e| ApiError::InvalidQuery {
+                field: field.to_owned(),
+                detail: format!("{field}: {e}"),
+            })
+        })
+        .transpose()
 }
 
-/// Mean per axis in m/s² (≈ 9.81 on z for a DC-coupled sensor: the detected gravity).
-#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
-pub struct AxisMeans {
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
+impl UploadQuery {
+    /// The decoder's options (the same type `spinedose analyze` fills from its flags).
+    fn ingest_options(&self, size_hint_bytes: Option<u64>) -> Result<IngestOptions, ApiError> {
+        Ok(IngestOptions {
+            format: query_value::<Format>("format", self.format.as_deref())?,
+            file_name: self.file_name.clone(),
+            units: query_value::<Units>("units", self.units.as_deref())?,
+            sample_rate: self
+                .sample_rate_hz
+                .map(SampleRate::new)
+                .transpose()
+                .map_err(|e| ApiError::InvalidQuery {
+                    field: "sample_rate_hz".into(),
+                    detail: format!("sample_rate_hz: {e}"),
+                })?,
+            axis_map: query_value::<AxisMap>("axis_map", self.axis_map.as_deref())?
+                .unwrap_or_default(),
+            resample_irregular: self.resample_irregular,
+            size_hint_bytes,
+        })
+    }
+
+    fn labels(&self) -> Labels {
+        Labels {
+            operator_id: self.operator_id.clone(),
+            vehicle_id: self.vehicle_id.clone(),
+            measured_at: self.measured_at.clone(),
+        }
+    }
 }
 
 /// What the service stored.
-#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, ToSchema)]
 pub struct RecordingSummary {
-    pub id: String,
+    pub id: RecordingId,
     pub created_at: String,
     #[serde(flatten)]
     pub labels: Labels,
     pub file_name: Option<String>,
-    pub format: String,
-    pub units: String,
+    pub format: Format,
+    pub units: Units,
     pub sample_rate_hz: f64,
     pub samples: u64,
     pub duration_s: f64,
-    pub detected_gravity_ms2: AxisMeans,
-    pub warnings: Vec<WarningView>,
+    /// Mean per axis in m/s² as decoded (≈ 9.81 on z for a DC-coupled sensor: the detected gravity).
+    #[schema(value_type = spinedose_core::Xyz<f64>)]
+    pub detected_gravity_ms2: Xyz<f64>,
+    pub warnings: Vec<Warning>,
     /// What the decoder learnt about the source (time column, start time, columns, …).
-    #[schema(value_type = spinedose_core::ingest::SourceInfo)]
-    pub source: serde_json::Value,
+    pub source: SourceInfo,
+}
+
+impl From<RecordingMeta> for RecordingSummary {
+    fn from(m: RecordingMeta) -> Self {
+        Self {
+            id: m.id,
+            created_at: m.created_at,
+            labels: m.labels,
+            file_name: m.file_name,
+            format: m.source.format,
+            units: m.source.units,
+            sample_rate_hz: m.sample_rate_hz,
+            samples: m.samples,
+            duration_s: m.duration_s,
+            detected_gravity_ms2: m.mean_ms2,
+            warnings: m.source.warnings.clone(),
+            source: m.source,
+        }
+    }
 }
 
 /// Labels sent as the multipart `metadata` part.
@@ -86,121 +137,23 @@ pub struct UploadMetadata {
     pub measured_at: Option<String>,
 }
 
-/// A blocking `Read` over body chunks sent from the async side.
-struct ChannelReader {
-    rx: mpsc::Receiver<Bytes>,
-    current: Bytes,
-}
-
-impl Read for ChannelReader {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        while self.current.is_empty() {
-            match self.rx.blocking_recv() {
-                Some(b) => self.current = b,
-                None => return Ok(0),
-            }
-        }
-        let n = buf.len().min(self.current.len());
-        buf[..n].copy_from_slice(&self.current[..n]);
-        self.current = self.current.slice(n..);
-        Ok(n)
-    }
-}
-
-/// The decoder running on a blocking thread, fed chunk by chunk.
-struct Feeder {
-    tx: Option<mpsc::Sender<Bytes>>,
-    task: tokio::task::JoinHandle<Result<DecodedUpload, DecodeFailure>>,
-    hasher: Sha256,
-    bytes: usize,
-    limit: usize,
-}
-
-/// Why feeding stopped early.
-enum FeedStop {
-    TooLarge,
-}
-
-impl Feeder {
-    fn start(request: DecodeRequest, limit: usize, preamble: &[u8]) -> Self {
-        let (tx, rx) = mpsc::channel::<Bytes>(8);
-        let task = tokio::task::spawn_blocking(move || {
-            let mut reader = ChannelReader {
-                rx,
-                current: Bytes::new(),
-            };
-            let decoded = pipeline::decode(&mut reader, &request)?;
-            // Read to the end so the async side's hash covers the whole body.
-            let _ = std::io::copy(&mut reader, &mut std::io::sink());
-            Ok(decoded)
-        });
-        let mut hasher = Sha256::new();
-        hasher.update(preamble);
-        Self {
-            tx: Some(tx),
-            task,
-            hasher,
-            bytes: 0,
-            limit,
-        }
-    }
-
-    async fn feed(&mut self, chunk: Bytes) -> Result<(), FeedStop> {
-        self.bytes += chunk.len();
-        if self.bytes > self.limit {
-            self.tx = None;
-            return Err(FeedStop::TooLarge);
-        }
-        self.hasher.update(&chunk);
-        if let Some(tx) = &self.tx
-            && tx.send(chunk).await.is_err()
-        {
-            // The decoder stopped (a located error): drop the rest of the body.
-            self.tx = None;
-        }
-        Ok(())
-    }
-
-    async fn finish(mut self) -> Result<(DecodedUpload, String), ApiError> {
-        self.tx = None;
-        let decoded = self
-            .task
-            .await
-            .map_err(|e| ApiError::Internal(format!("decoder task: {e}")))?
-            .map_err(decode_error)?;
-        Ok((decoded, hex::encode(self.hasher.finalize())))
-    }
-}
-
-fn decode_error(f: DecodeFailure) -> ApiError {
-    if f.bad_parameter {
-        ApiError::BadRequest {
-            detail: f.message,
-            field: f.field,
-        }
-    } else {
-        ApiError::Unprocessable {
-            detail: f.message,
-            field: f.field,
-            line: f.line,
-            column: f.column,
-        }
-    }
-}
-
-fn format_for(content_type: &str) -> Option<&'static str> {
+fn format_for(content_type: &str) -> Option<Format> {
     match content_type {
-        "text/csv" | "text/plain" | "text/tab-separated-values" => Some("csv"),
-        "application/json" => Some("json"),
-        "application/octet-stream" => Some("raw-f32le"),
+        "text/csv" | "text/plain" | "text/tab-separated-values" => Some(Format::Csv),
+        "application/json" => Some(Format::Json),
+        "application/octet-stream" => Some(Format::RawF32Le),
         _ => None,
     }
 }
 
 fn too_large(ctx: &ApiContext) -> ApiError {
     ApiError::PayloadTooLarge {
-        limit_mb: ctx.config.max_upload_mb,
+        limit_bytes: ctx.config.max_upload_bytes() as u64,
     }
+}
+
+fn header_str<'h>(headers: &'h HeaderMap, name: impl header::AsHeaderName) -> Option<&'h str> {
+    headers.get(name).and_then(|v| v.to_str().ok())
 }
 
 /// Upload a recording.
@@ -223,11 +176,11 @@ fn too_large(ctx: &ApiContext) -> ApiError {
         (status = 201, description = "Stored", body = RecordingSummary,
          headers(("Location" = String, description = "Path of the recording"))),
         (status = 200, description = "A repeat of an idempotent upload", body = RecordingSummary),
-        (status = 400, description = "Bad query parameter", body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "Bad query parameter or multipart body", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 413, description = "Larger than the upload limit", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Unsupported content type", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "The file is not a valid recording (with line, column, field)", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "The file is not a valid recording (with code, line, column, field)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -239,16 +192,12 @@ pub async fn upload(
 ) -> Result<Response, ApiError> {
     let limit = ctx.config.max_upload_bytes();
     let headers = request.headers().clone();
-    if let Some(len) = headers
-        .get(header::CONTENT_LENGTH)
-        .and_then(|v| v.to_str().ok()?.parse::<usize>().ok())
-        && len > limit
-    {
+    let content_length =
+        header_str(&headers, header::CONTENT_LENGTH).and_then(|v| v.parse::<u64>().ok());
+    if content_length.is_some_and(|len| len > limit as u64) {
         return Err(too_large(&ctx));
     }
-    let content_type = headers
-        .get(header::CONTENT_TYPE)
-        .and_then(|v| v.to_str().ok())
+    let content_type = header_str(&headers, header::CONTENT_TYPE)
         .unwrap_or("")
         .to_owned();
     let mime = content_type
@@ -257,47 +206,34 @@ pub async fn upload(
         .unwrap_or("")
         .trim()
         .to_ascii_lowercase();
-    let idempotency_key = headers
-        .get("idempotency-key")
-        .and_then(|v| v.to_str().ok())
-        .map(str::to_owned);
+    let idempotency_key = header_str(&headers, "idempotency-key").map(str::to_owned);
     let query_string = request.uri().query().unwrap_or("").to_owned();
-    let mut labels = Labels {
-        operator_id: q.operator_id.clone(),
-        vehicle_id: q.vehicle_id.clone(),
-        measured_at: q.measured_at.clone(),
-    };
-    let mut decode = DecodeRequest {
-        format: q.format.clone(),
-        units: q.units.clone(),
-        sample_rate_hz: q.sample_rate_hz,
-        axis_map: q.axis_map.clone(),
-        file_name: q.file_name.clone(),
-        resample_irregular: q.resample_irregular,
-        size_hint_bytes: headers
-            .get(header::CONTENT_LENGTH)
-            .and_then(|v| v.to_str().ok()?.parse().ok()),
-    };
-    let preamble = format!("{query_string}\n");
+    let mut labels = q.labels();
+    let mut options = q.ingest_options(content_length)?;
 
-    let (decoded, body_sha) = if mime == "multipart/form-data" {
+    let (decoded, body_sha, metadata_sha) = if mime == "multipart/form-data" {
         let mut multipart =
             Multipart::from_request(request, &ctx)
                 .await
                 .map_err(|e| ApiError::BadRequest {
                     detail: e.body_text(),
-                    field: None,
                 })?;
         let mut result = None;
-        let mut metadata_hash = String::new();
-        while let Some(mut field) = multipart.next_field().await.map_err(multipart_error)? {
+        let mut metadata_sha = String::new();
+        while let Some(mut field) = multipart
+            .next_field()
+            .await
+            .map_err(|e| multipart_error(&ctx, e))?
+        {
             match field.name() {
                 Some("metadata") => {
-                    let text = field.text().await.map_err(multipart_error)?;
-                    metadata_hash = hex::encode(Sha256::digest(text.as_bytes()));
-                    let m: UploadMetadata = serde_json::from_str(&text).map_err(|e| {
-                        ApiError::unprocessable(format!("metadata: {e}"), Some("metadata"))
-                    })?;
+                    let text = field.text().await.map_err(|e| multipart_error(&ctx, e))?;
+                    metadata_sha = hex::encode(Sha256::digest(text.as_bytes()));
+                    let m: UploadMetadata =
+                        serde_json::from_str(&text).map_err(|e| ApiError::InvalidBody {
+                            field: Some("metadata".into()),
+                            detail: format!("metadata: {e}"),
+                        })?;
                     labels = Labels {
                         operator_id: m.operator_id.or(labels.operator_id),
                         vehicle_id: m.vehicle_id.or(labels.vehicle_id),
@@ -305,15 +241,17 @@ pub async fn upload(
                     };
                 }
                 Some("file") if result.is_none() => {
-                    if decode.file_name.is_none() {
-                        decode.file_name = field.file_name().map(str::to_owned);
+                    if options.file_name.is_none() {
+                        options.file_name = field.file_name().map(str::to_owned);
                     }
-                    if decode.format.is_none() {
+                    if options.format.is_none() {
                         let part_mime = field.content_type().unwrap_or("").to_ascii_lowercase();
-                        decode.format = format_for(&part_mime).map(str::to_owned);
+                        options.format = format_for(&part_mime);
                     }
-                    let mut feeder = Feeder::start(decode.clone(), limit, preamble.as_bytes());
-                    while let Some(chunk) = field.chunk().await.map_err(multipart_error)? {
+                    let mut feeder = Feeder::start(options.clone(), limit);
+                    while let Some(chunk) =
+                        field.chunk().await.map_err(|e| multipart_error(&ctx, e))?
+                    {
                         if feeder.feed(chunk).await.is_err() {
                             return Err(too_large(&ctx));
                         }
@@ -325,131 +263,78 @@ pub async fn upload(
         }
         let (decoded, sha) = result.ok_or_else(|| ApiError::BadRequest {
             detail: "multipart upload without a `file` part".into(),
-            field: Some("file".into()),
         })?;
-        (decoded, format!("{sha}{metadata_hash}"))
+        (decoded, sha, metadata_sha)
     } else {
         let Some(inferred) = format_for(&mime) else {
             return Err(ApiError::UnsupportedMediaType(content_type));
         };
         // A file name's extension wins over the generic content type; an explicit format over both.
-        if decode.format.is_none() && decode.file_name.is_none() {
-            decode.format = Some(inferred.to_owned());
+        if options.format.is_none() && options.file_name.is_none() {
+            options.format = Some(inferred);
         }
-        let mut feeder = Feeder::start(decode.clone(), limit, preamble.as_bytes());
+        let mut feeder = Feeder::start(options.clone(), limit);
         let mut stream = request.into_body().into_data_stream();
         while let Some(chunk) = stream.next().await {
             let chunk = chunk.map_err(|e| ApiError::BadRequest {
                 detail: format!("reading the body: {e}"),
-                field: None,
             })?;
             if feeder.feed(chunk).await.is_err() {
                 return Err(too_large(&ctx));
             }
         }
-        feeder.finish().await?
+        let (decoded, sha) = feeder.finish().await?;
+        (decoded, sha, String::new())
     };
 
-    let request_sha = hex::encode(Sha256::digest(format!("{mime}\n{body_sha}").as_bytes()));
-    let id = new_id();
-    let summary = summarise(&id, &labels, decode.file_name.as_deref(), &decoded);
-    let summary_json =
-        serde_json::to_string(&summary).map_err(|e| ApiError::Internal(e.to_string()))?;
-    let inserted = ctx
+    let idempotency = idempotency_key
+        .map(|key| Idempotency::for_upload(key, &mime, &query_string, &body_sha, &metadata_sha));
+    let meta = RecordingMeta::new(
+        labels,
+        options.file_name.clone(),
+        &decoded.recording,
+        decoded.source,
+    );
+    match ctx
         .store
-        .insert_recording(NewRecording {
-            id: id.clone(),
-            tenant: &tenant,
-            created_at: summary.created_at.clone(),
-            labels: &labels,
-            file_name: decode.file_name.as_deref(),
-            summary_json,
-            recording: &decoded.recording,
-            idempotency: idempotency_key
-                .as_deref()
-                .map(|k| (k, request_sha.as_str())),
-        })
-        .await?;
-    match inserted {
+        .insert_recording(&tenant, &meta, &decoded.recording, idempotency.as_ref())
+        .await?
+    {
         Inserted::New => {
-            tracing::info!(recording = %id, samples = summary.samples, "recording stored");
-            Ok(created(&id, summary))
+            tracing::info!(recording = %meta.id, samples = meta.samples, "recording stored");
+            let id = meta.id.clone();
+            Ok(with_location(StatusCode::CREATED, &id, meta.into()))
         }
         Inserted::Repeat(first) => {
-            let json = ctx
-                .store
-                .recording_summary(&tenant, &first)
-                .await
-                .or_not_found("recording")?;
-            let summary: RecordingSummary =
-                serde_json::from_str(&json).map_err(|e| ApiError::Internal(e.to_string()))?;
-            let mut response = (StatusCode::OK, Json(summary)).into_response();
-            set_location(response.headers_mut(), &first);
-            Ok(response)
+            let id = first.id.clone();
+            Ok(with_location(StatusCode::OK, &id, (*first).into()))
         }
         Inserted::KeyReused => Err(ApiError::IdempotencyKeyReused),
     }
 }
 
-fn multipart_error(e: axum::extract::multipart::MultipartError) -> ApiError {
+fn multipart_error(ctx: &ApiContext, e: axum::extract::multipart::MultipartError) -> ApiError {
     if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
-        ApiError::PayloadTooLarge { limit_mb: 0 }
+        too_large(ctx)
     } else {
         ApiError::BadRequest {
             detail: e.body_text(),
-            field: None,
         }
     }
 }
 
-fn set_location(headers: &mut HeaderMap, id: &str) {
+fn with_location(status: StatusCode, id: &RecordingId, summary: RecordingSummary) -> Response {
+    let mut response = (status, Json(summary)).into_response();
     if let Ok(v) = HeaderValue::from_str(&format!("/api/v1/recordings/{id}")) {
-        headers.insert(header::LOCATION, v);
+        response.headers_mut().insert(header::LOCATION, v);
     }
-}
-
-fn created(id: &str, summary: RecordingSummary) -> Response {
-    let mut response = (StatusCode::CREATED, Json(summary)).into_response();
-    set_location(response.headers_mut(), id);
     response
 }
 
-fn summarise(
-    id: &str,
-    labels: &Labels,
-    file_name: Option<&str>,
-    d: &DecodedUpload,
-) -> RecordingSummary {
-    let mean = |axis| {
-        let s: &[f32] = d.recording.axis(axis);
-        s.iter().map(|&v| f64::from(v)).sum::<f64>() / s.len().max(1) as f64
-    };
-    use spinedose_core::Axis;
-    RecordingSummary {
-        id: id.to_owned(),
-        created_at: now_rfc3339(),
-        labels: labels.clone(),
-        file_name: file_name.map(str::to_owned),
-        format: d.format.clone(),
-        units: d.units.clone(),
-        sample_rate_hz: d.recording.rate().hz(),
-        samples: d.recording.len() as u64,
-        duration_s: d.recording.duration_s(),
-        detected_gravity_ms2: AxisMeans {
-            x: mean(Axis::X),
-            y: mean(Axis::Y),
-            z: mean(Axis::Z),
-        },
-        warnings: d
-            .warnings
-            .iter()
-            .map(|w| WarningView {
-                code: w.code.clone(),
-                message: w.message.clone(),
-            })
-            .collect(),
-        source: d.source.clone(),
-    }
+/// A path id that is not a UUID names no recording.
+fn recording_id(id: &str) -> Result<RecordingId, ApiError> {
+    id.parse()
+        .map_err(|_| ApiError::NotFound(Missing::Recording))
 }
 
 /// Get a recording's summary.
@@ -457,8 +342,8 @@ fn summarise(
     get, path = "/api/v1/recordings/{id}", tag = "recordings",
     params(("id" = String, Path, description = "Recording id")),
     responses(
-        (status = 200, body = RecordingSummary),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
+        (status = 200, description = "The recording", body = RecordingSummary),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -468,14 +353,12 @@ pub async fn get_recording(
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
 ) -> Result<Json<RecordingSummary>, ApiError> {
-    let json = ctx
+    let meta = ctx
         .store
-        .recording_summary(&tenant, &id)
+        .recording(&tenant, &recording_id(&id)?)
         .await
-        .or_not_found("recording")?;
-    Ok(Json(
-        serde_json::from_str(&json).map_err(|e| ApiError::Internal(e.to_string()))?,
-    ))
+        .or_not_found(Missing::Recording)?;
+    Ok(Json(meta.into()))
 }
 
 /// Filters and cursor of the recording list.
@@ -487,6 +370,7 @@ pub struct ListRecordingsQuery {
     /// The previous page's `next_cursor`.
     pub cursor: Option<String>,
     /// Page size, 1..=500 (default 50).
+    #[param(minimum = 1, maximum = 500)]
     pub limit: Option<u32>,
 }
 
@@ -495,8 +379,9 @@ pub struct ListRecordingsQuery {
     get, path = "/api/v1/recordings", tag = "recordings",
     params(ListRecordingsQuery),
     responses(
-        (status = 200, body = Page<RecordingSummary>),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
+        (status = 200, description = "One page of recordings", body = Page<RecordingSummary>),
+        (status = 400, description = "A query parameter does not parse", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -512,13 +397,9 @@ pub async fn list_recordings(
         limit: q.limit.unwrap_or(50),
     };
     let (rows, more) = ctx.store.list_recordings(&tenant, &filter).await?;
-    let items: Vec<RecordingSummary> = rows
-        .iter()
-        .map(|j| serde_json::from_str(j))
-        .collect::<Result<_, _>>()
-        .map_err(|e| ApiError::Internal(e.to_string()))?;
+    let items: Vec<RecordingSummary> = rows.into_iter().map(RecordingSummary::from).collect();
     let next_cursor = if more {
-        items.last().map(|s| s.id.clone())
+        items.last().map(|s| s.id.to_string())
     } else {
         None
     };
@@ -531,8 +412,8 @@ pub async fn list_recordings(
     params(("id" = String, Path, description = "Recording id")),
     responses(
         (status = 204, description = "Deleted"),
-        (status = 401, body = Problem, content_type = "application/problem+json"),
-        (status = 404, body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "Assessments refer to the recording", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -542,11 +423,13 @@ pub async fn delete_recording(
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
 ) -> Result<StatusCode, ApiError> {
-    match ctx.store.delete_recording(&tenant, &id).await? {
-        Ok(true) => Ok(StatusCode::NO_CONTENT),
-        Ok(false) => Err(ApiError::NotFound("recording")),
-        Err(n) => Err(ApiError::Conflict(format!(
-            "{n} assessment(s) refer to this recording; it cannot be deleted while they exist"
-        ))),
+    match ctx
+        .store
+        .delete_recording(&tenant, &recording_id(&id)?)
+        .await?
+    {
+        Deleted::Yes => Ok(StatusCode::NO_CONTENT),
+        Deleted::NotFound => Err(ApiError::NotFound(Missing::Recording)),
+        Deleted::InUse(n) => Err(ApiError::RecordingInUse { n }),
     }
 }

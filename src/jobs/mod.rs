@@ -6,3 +6,66 @@
 pub mod queue;
 /// The bounded pool: async loops that claim jobs and run the computation on blocking threads.
 pub mod worker;
+
+use serde::{Deserialize, Serialize};
+
+/// Where an assessment's job is in its life.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, sqlx::Type, utoipa::ToSchema,
+)]
+#[serde(rename_all = "lowercase")]
+#[sqlx(type_name = "TEXT", rename_all = "lowercase")]
+pub enum Status {
+    Queued,
+    Running,
+    Done,
+    Failed,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Queued => "queued",
+            Self::Running => "running",
+            Self::Done => "done",
+            Self::Failed => "failed",
+        }
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Why a job ended `failed` (stored with the job; the HTTP layer renders it as a problem document).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// The stored request no longer parses (written by an incompatible version).
+    InvalidStoredRequest,
+    /// The computation panicked: a defect, reported and not retried.
+    ComputationPanicked,
+    /// The job was claimed `max_attempts` times without finishing (crashes or lost leases).
+    AttemptsExhausted,
+    /// The blocking task could not be joined.
+    Internal,
+}
+
+/// A failed job's reason.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, thiserror::Error)]
+#[error("{detail}")]
+pub struct JobFailure {
+    pub kind: FailureKind,
+    pub detail: String,
+}
+
+impl JobFailure {
+    pub fn new(kind: FailureKind, detail: impl Into<String>) -> Self {
+        Self {
+            kind,
+            detail: detail.into(),
+        }
+    }
+}

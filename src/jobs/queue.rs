@@ -1,13 +1,18 @@
+use super::{FailureKind, JobFailure};
+use crate::ids::{AssessmentId, RecordingId};
 use crate::store::{Store, StoreError, now_ms, now_rfc3339};
+use spinedose_core::decimate::SeriesPoints;
+use spinedose_core::options::AssessmentInput;
+use spinedose_core::report::Report;
 use std::time::Duration;
 
 /// A job a worker holds the lease of.
 #[derive(Clone, Debug)]
 pub struct ClaimedJob {
-    pub id: String,
+    pub id: AssessmentId,
     pub tenant: String,
-    pub recording_id: String,
-    pub request: String,
+    pub recording_id: RecordingId,
+    pub request: AssessmentInput,
     /// This claim's attempt number (1 for the first).
     pub attempt: i64,
 }
@@ -20,17 +25,11 @@ pub struct Queue {
     max_attempts: u32,
 }
 
-/// A decimated signal to store with a result.
-pub struct StoredSeries {
-    pub signal: String,
-    pub json: String,
-}
-
 /// The lease was lost (expired and claimed by another worker): the result is discarded.
 #[derive(Debug, thiserror::Error)]
 pub enum FinishError {
     #[error("lease on job {0} lost; result discarded")]
-    LeaseLost(String),
+    LeaseLost(AssessmentId),
     #[error(transparent)]
     Store(#[from] StoreError),
 }
@@ -64,7 +63,7 @@ impl Queue {
         loop {
             let mut tx = self.store.begin_immediate().await?;
             let now = now_ms();
-            let row: Option<(String, String, String, String, i64)> = sqlx::query_as(
+            let row: Option<(AssessmentId, String, RecordingId, String, i64)> = sqlx::query_as(
                 "SELECT id, tenant, recording_id, request, attempts FROM assessments \
                  WHERE status = 'queued' OR (status = 'running' AND lease_until_ms < $1) \
                  ORDER BY id LIMIT 1",
@@ -75,27 +74,37 @@ impl Queue {
             let Some((id, tenant, recording_id, request, attempts)) = row else {
                 return Ok(None);
             };
-            if attempts >= i64::from(self.max_attempts) {
-                let problem = serde_json::json!({
-                    "type": "/problems/attempts-exhausted",
-                    "title": "Assessment abandoned",
-                    "status": 500,
-                    "detail": format!("the job was started {attempts} times without finishing (worker crashes or lost leases)"),
-                    "instance": format!("/api/v1/assessments/{id}"),
-                });
+            let request = serde_json::from_str::<AssessmentInput>(&request);
+            let failure = if attempts >= i64::from(self.max_attempts) {
+                Some(JobFailure::new(
+                    FailureKind::AttemptsExhausted,
+                    format!(
+                        "the job was started {attempts} times without finishing (worker crashes or lost leases)"
+                    ),
+                ))
+            } else {
+                request.as_ref().err().map(|e| {
+                    JobFailure::new(
+                        FailureKind::InvalidStoredRequest,
+                        format!("the stored request does not parse: {e}"),
+                    )
+                })
+            };
+            if let Some(failure) = failure {
                 sqlx::query(
                     "UPDATE assessments SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
                      lease_until_ms = NULL WHERE id = $3",
                 )
-                .bind(problem.to_string())
+                .bind(encode_failure(&failure)?)
                 .bind(now_rfc3339())
                 .bind(&id)
                 .execute(&mut *tx)
                 .await?;
                 tx.commit().await?;
-                tracing::warn!(job = %id, attempts, "job failed: attempts exhausted");
+                tracing::warn!(job = %id, attempts, kind = ?failure.kind, "job failed before it ran");
                 continue;
             }
+            let Ok(request) = request else { continue };
             sqlx::query(
                 "UPDATE assessments SET status = 'running', attempts = attempts + 1, lease_owner = $1, \
                  lease_until_ms = $2, started_at = COALESCE(started_at, $3) WHERE id = $4",
@@ -120,7 +129,7 @@ impl Queue {
     /// Extends the lease and records progress; false when the lease is no longer this worker's.
     pub async fn heartbeat(
         &self,
-        job: &str,
+        job: &AssessmentId,
         worker: &str,
         progress: f64,
     ) -> Result<bool, StoreError> {
@@ -140,11 +149,24 @@ impl Queue {
     /// Marks the job done and inserts its result and series, only while this worker holds the lease.
     pub async fn complete(
         &self,
-        job: &str,
+        job: &AssessmentId,
         worker: &str,
-        report_json: &str,
-        series: &[StoredSeries],
+        report: &Report,
+        series: &[(&str, SeriesPoints)],
     ) -> Result<(), FinishError> {
+        let encode = |what: &str, e: serde_json::Error| {
+            StoreError::Corrupt(format!("{what} not serialisable: {e}"))
+        };
+        let report_json = serde_json::to_string(report).map_err(|e| encode("report", e))?;
+        let series_json = series
+            .iter()
+            .map(|(name, points)| {
+                Ok((
+                    *name,
+                    serde_json::to_string(points).map_err(|e| encode(name, e))?,
+                ))
+            })
+            .collect::<Result<Vec<_>, StoreError>>()?;
         let mut tx = self.store.begin_immediate().await?;
         let now = now_rfc3339();
         let done = sqlx::query(
@@ -157,24 +179,24 @@ impl Queue {
         .execute(&mut *tx)
         .await?;
         if done.rows_affected() != 1 {
-            return Err(FinishError::LeaseLost(job.to_owned()));
+            return Err(FinishError::LeaseLost(job.clone()));
         }
         sqlx::query(
             "INSERT INTO assessment_results (assessment_id, report, computed_by, computed_at) VALUES ($1, $2, $3, $4)",
         )
         .bind(job)
-        .bind(report_json)
+        .bind(&report_json)
         .bind(worker)
         .bind(&now)
         .execute(&mut *tx)
         .await?;
-        for s in series {
+        for (signal, json) in &series_json {
             sqlx::query(
                 "INSERT INTO assessment_series (assessment_id, signal, data) VALUES ($1, $2, $3)",
             )
             .bind(job)
-            .bind(&s.signal)
-            .bind(&s.json)
+            .bind(*signal)
+            .bind(json)
             .execute(&mut *tx)
             .await?;
         }
@@ -182,31 +204,31 @@ impl Queue {
         Ok(())
     }
 
-    /// Marks the job failed with a problem document (a property of its input: no retry).
+    /// Marks the job failed (not retried).
     pub async fn fail(
         &self,
-        job: &str,
+        job: &AssessmentId,
         worker: &str,
-        problem: &serde_json::Value,
+        failure: &JobFailure,
     ) -> Result<(), FinishError> {
         let done = sqlx::query(
             "UPDATE assessments SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
              lease_until_ms = NULL WHERE id = $3 AND lease_owner = $4 AND status = 'running'",
         )
-        .bind(problem.to_string())
+        .bind(encode_failure(failure)?)
         .bind(now_rfc3339())
         .bind(job)
         .bind(worker)
         .execute(self.store.pool())
         .await?;
         if done.rows_affected() != 1 {
-            return Err(FinishError::LeaseLost(job.to_owned()));
+            return Err(FinishError::LeaseLost(job.clone()));
         }
         Ok(())
     }
 
     /// Gives the job back to the queue (shutdown, or a transient error); its attempt still counts.
-    pub async fn release(&self, job: &str, worker: &str) -> Result<(), StoreError> {
+    pub async fn release(&self, job: &AssessmentId, worker: &str) -> Result<(), StoreError> {
         sqlx::query(
             "UPDATE assessments SET status = 'queued', lease_owner = NULL, lease_until_ms = NULL, progress = 0 \
              WHERE id = $1 AND lease_owner = $2 AND status = 'running'",
@@ -217,4 +239,9 @@ impl Queue {
         .await?;
         Ok(())
     }
+}
+
+fn encode_failure(failure: &JobFailure) -> Result<String, StoreError> {
+    serde_json::to_string(failure)
+        .map_err(|e| StoreError::Corrupt(format!("failure not serialisable: {e}")))
 }

@@ -1,7 +1,8 @@
-use super::queue::{ClaimedJob, FinishError, Queue, StoredSeries};
-use crate::pipeline::{self, AssessFailure, AssessRequest, Computed};
-use crate::series::decimate_uniform;
+use super::queue::{ClaimedJob, FinishError, Queue};
+use super::{FailureKind, JobFailure};
+use crate::pipeline::{self, Computed};
 use crate::store::Store;
+use spinedose_core::assessment::AssessmentOptions;
 use spinedose_core::{Recording, Warning};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
@@ -13,23 +14,15 @@ use tracing::Instrument;
 
 /// The computation a worker runs on a blocking thread (the core pipeline; tests may substitute one).
 pub type Compute = Arc<
-    dyn Fn(
-            Recording,
-            Vec<Warning>,
-            &AssessRequest,
-            &mut dyn FnMut(f64),
-        ) -> Result<Computed, AssessFailure>
+    dyn Fn(Recording, Vec<Warning>, &AssessmentOptions, &mut dyn FnMut(f64)) -> Computed
         + Send
         + Sync,
 >;
 
-/// The production computation: `pipeline::assess`.
+/// The production computation: the pipeline with the decimating series sink.
 pub fn core_compute() -> Compute {
-    Arc::new(pipeline::assess)
+    Arc::new(pipeline::assess_for_storage)
 }
-
-/// Points kept per stored signal (the series endpoint decimates further on request).
-pub const STORED_SERIES_POINTS: usize = 10_000;
 
 /// What a pool needs.
 #[derive(Clone)]
@@ -88,64 +81,34 @@ async fn worker_loop(worker: String, mut ctx: WorkerContext) {
     tracing::info!(worker = %worker, "worker stopped");
 }
 
-fn problem(job: &str, kind: &str, title: &str, status: u16, detail: &str) -> serde_json::Value {
-    serde_json::json!({
-        "type": format!("/problems/{kind}"),
-        "title": title,
-        "status": status,
-        "detail": detail,
-        "instance": format!("/api/v1/assessments/{job}"),
-    })
-}
-
-type Outcome = Result<(String, Vec<StoredSeries>), AssessFailure>;
-
 fn compute_blocking(
     compute: &Compute,
     recording: Recording,
     warnings: Vec<Warning>,
-    request: &AssessRequest,
+    options: &AssessmentOptions,
     progress: &AtomicU64,
-) -> Outcome {
+) -> Computed {
     let mut report_progress =
         |p: f64| progress.store(p.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
-    let computed = compute(recording, warnings, request, &mut report_progress)?;
-    let report = serde_json::to_string(&computed.report)
-        .map_err(|e| AssessFailure(format!("report not serialisable: {e}")))?;
-    let series = computed
-        .series
-        .iter()
-        .filter_map(|s| {
-            let points = decimate_uniform(&s.values, s.rate_hz, STORED_SERIES_POINTS);
-            serde_json::to_string(&points)
-                .ok()
-                .map(|json| StoredSeries {
-                    signal: s.name.to_owned(),
-                    json,
-                })
-        })
-        .collect();
-    Ok((report, series))
+    compute(recording, warnings, options, &mut report_progress)
 }
 
 async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
     let started = Instant::now();
     tracing::info!("job claimed");
-    let request: AssessRequest = match serde_json::from_str(&job.request) {
-        Ok(r) => r,
+    let options = match job.request.parse() {
+        Ok(o) => o,
         Err(e) => {
-            let p = problem(
-                &job.id,
-                "bad-request",
-                "Stored request unreadable",
-                500,
-                &e.to_string(),
+            // Validated at submission; only a changed validation rule gets here.
+            let failure = JobFailure::new(
+                FailureKind::InvalidStoredRequest,
+                format!("the stored request is no longer valid: {e}"),
             );
-            log_finish(ctx.queue.fail(&job.id, worker, &p).await);
+            log_finish(ctx.queue.fail(&job.id, worker, &failure).await);
             return;
         }
     };
-    let (recording, summary) = match ctx.store.load_recording(&job.recording_id).await {
+    let (recording, meta) = match ctx.store.load_recording(&job.recording_id).await {
         Ok(r) => r,
         Err(e) => {
             tracing::error!(error = %e, "loading the recording failed; job released");
@@ -156,10 +119,7 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
             return;
         }
     };
-    let warnings: Vec<Warning> = serde_json::from_str::<serde_json::Value>(&summary)
-        .ok()
-        .and_then(|v| serde_json::from_value(v.get("warnings")?.clone()).ok())
-        .unwrap_or_default();
+    let warnings = meta.warnings().to_vec();
 
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let compute = ctx.compute.clone();
@@ -167,7 +127,7 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
     let job_id = job.id.clone();
     let mut task = tokio::task::spawn_blocking(move || {
         catch_unwind(AssertUnwindSafe(|| {
-            compute_blocking(&compute, recording, warnings, &request, &progress_in)
+            compute_blocking(&compute, recording, warnings, &options, &progress_in)
         }))
         .map_err(|panic| {
             let msg = panic
@@ -209,36 +169,21 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
         }
     };
     let finish = match result {
-        Ok(Ok(Ok((report, series)))) => ctx.queue.complete(&job.id, worker, &report, &series).await,
-        Ok(Ok(Err(AssessFailure(detail)))) => {
-            let p = problem(
-                &job.id,
-                "assessment-failed",
-                "Assessment failed",
-                422,
-                &detail,
-            );
-            ctx.queue.fail(&job.id, worker, &p).await
+        Ok(Ok(computed)) => {
+            ctx.queue
+                .complete(&job.id, worker, &computed.report, &computed.series)
+                .await
         }
         Ok(Err(panic)) => {
-            let p = problem(
-                &job.id,
-                "internal",
-                "Internal error",
-                500,
-                &format!("the computation panicked: {panic}"),
+            let failure = JobFailure::new(
+                FailureKind::ComputationPanicked,
+                format!("the computation panicked: {panic}"),
             );
-            ctx.queue.fail(&job.id, worker, &p).await
+            ctx.queue.fail(&job.id, worker, &failure).await
         }
         Err(join) => {
-            let p = problem(
-                &job.id,
-                "internal",
-                "Internal error",
-                500,
-                &join.to_string(),
-            );
-            ctx.queue.fail(&job.id, worker, &p).await
+            let failure = JobFailure::new(FailureKind::Internal, join.to_string());
+            ctx.queue.fail(&job.id, worker, &failure).await
         }
     };
     let elapsed = started.elapsed().as_secs_f64();

@@ -1,4 +1,8 @@
-use super::{Store, StoreError, new_id, now_rfc3339};
+use super::{Store, StoreError, now_rfc3339};
+
+fn new_id() -> String {
+    uuid::Uuid::now_v7().to_string()
+}
 use sha2::{Digest, Sha256};
 
 /// An API key as listed (never the key itself: only its hash is stored).

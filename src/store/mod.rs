@@ -4,6 +4,8 @@
 
 /// Assessments (which are also the job rows), results and decimated series.
 pub mod assessments;
+/// The idempotency rule of uploads (what makes a retry the same request).
+pub mod idempotency;
 /// API keys, stored as SHA-256 hashes.
 pub mod keys;
 /// Recordings as rows plus f32 triaxial chunk blobs; idempotency keys.
@@ -97,9 +99,4 @@ pub fn now_rfc3339() -> String {
 /// Now as Unix milliseconds (lease deadlines).
 pub fn now_ms() -> i64 {
     chrono::Utc::now().timestamp_millis()
-}
-
-/// A new time-ordered id (UUID v7), so ids sort by creation and serve as pagination cursors.
-pub fn new_id() -> String {
-    uuid::Uuid::now_v7().to_string()
 }

@@ -26,7 +26,10 @@ async fn upload_assess_poll_gives_a_report_series_plots_and_metrics() {
     assert_eq!(done["status"], "done", "{done}");
     assert_eq!(done["progress"], 1.0);
     assert!(done["report"].is_object());
-    assert_eq!(app.store.result_count(&aid).await.unwrap(), 1);
+    assert_eq!(
+        app.store.result_count(&aid.parse().unwrap()).await.unwrap(),
+        1
+    );
 
     let s: serde_json::Value = app
         .get(&format!(

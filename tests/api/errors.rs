@@ -114,7 +114,10 @@ async fn a_panicking_computation_fails_the_job_and_the_server_keeps_serving() {
             .unwrap()
             .contains("boom in the worker")
     );
-    assert_eq!(app.store.result_count(&aid).await.unwrap(), 0);
+    assert_eq!(
+        app.store.result_count(&aid.parse().unwrap()).await.unwrap(),
+        0
+    );
     assert_eq!(app.get("/healthz").send().await.unwrap().status(), 200);
     app.stop().await;
 }

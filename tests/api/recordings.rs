@@ -30,7 +30,7 @@ async fn upload_stores_every_sample_and_returns_a_summary() {
     // Reassembled from chunks, the samples are the uploaded ones, bit for bit (as f32).
     let (recording, _) = app
         .store
-        .load_recording(s["id"].as_str().unwrap())
+        .load_recording(&s["id"].as_str().unwrap().parse().unwrap())
         .await
         .unwrap();
     let sent: serde_json::Value = serde_json::from_str(&body).unwrap();

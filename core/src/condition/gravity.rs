@@ -32,7 +32,16 @@ impl std::str::FromStr for GravityRemoval {
     }
 }
 
+impl std::fmt::Display for GravityRemoval {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl GravityRemoval {
+    /// The accepted spellings, as `--help`, the README and the API document them.
+    pub const NAMES: &'static [&'static str] = &["mean", "none"];
+
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Mean => "mean",

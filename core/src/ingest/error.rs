@@ -14,6 +14,7 @@ pub enum IngestErrorKind {
     /// A row has fewer fields than the layout needs.
     TruncatedRow,
     /// A cell that should hold a number does not.
+    #[serde(rename = "non_numeric_cell")]
     NotANumber,
     /// A cell holds NaN or ±infinity.
     NonFinite,
@@ -54,7 +55,7 @@ impl IngestErrorKind {
             Self::Empty => "empty",
             Self::Io => "io",
             Self::TruncatedRow => "truncated_row",
-            Self::NotANumber => "not_a_number",
+            Self::NotANumber => "non_numeric_cell",
             Self::NonFinite => "non_finite",
             Self::BadTimestamp => "bad_timestamp",
             Self::DuplicateTimestamp => "duplicate_timestamp",

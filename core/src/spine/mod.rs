@@ -13,12 +13,14 @@ pub mod model;
 pub mod params;
 pub mod rk4;
 pub mod series;
+pub mod sink;
 
 pub use forces::{BodySummary, Extremes, ForceSummary};
 pub use frfs::{Frf, FrfPoint, frequency_response, frequency_response_curve};
 pub use modal::{ComplexPole, Modal, Poles, modal};
 pub use params::{Body, MassScaling, ModelParams, ModelParamsInput};
 pub use series::Series;
+pub use sink::{DecimatingSink, SIGNALS, SeriesRow, SeriesSink, unit};
 
 use crate::exposure::BodyMass;
 use crate::recording::SampleRate;
@@ -68,15 +70,64 @@ pub enum Integrator {
 /// Buttock–seat contact law.
 #[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum SeatContact {
     /// The seat element is linear and may pull (negative F_0 is flagged, its duration reported).
     #[default]
     Linear,
     /// The seat can only push: while the linear element would pull, F_0 = 0 (lift-off, then landing).
-    /// Non-linear, so always integrated with RK4.
+    /// Non-linear, so always integrated with RK4. (`compression_only`, round 1's report spelling, is
+    /// still read.)
+    #[serde(alias = "compression_only")]
     CompressionOnly,
 }
+
+/// An option value that is not one of the documented names.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown value {value:?}: expected one of {}", expected.join(", "))]
+pub struct UnknownName {
+    pub value: String,
+    pub expected: &'static [&'static str],
+}
+
+/// `NAMES`, `as_str` and `FromStr` by exactly the documented names (the serde spelling, the CLI value).
+macro_rules! named {
+    ($ty:ty { $($variant:ident => $name:literal),+ $(,)? }) => {
+        impl $ty {
+            /// The accepted spellings, as `--help`, the README and the API document them.
+            pub const NAMES: &'static [&'static str] = &[$($name),+];
+
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $name),+
+                }
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = UnknownName;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                match s {
+                    $($name => Ok(Self::$variant),)+
+                    _ => Err(UnknownName {
+                        value: s.to_owned(),
+                        expected: Self::NAMES,
+                    }),
+                }
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+named!(Integrator { Rk4 => "rk4", Exact => "exact" });
+named!(SeatContact { Linear => "linear", CompressionOnly => "compression-only" });
+named!(MassScaling { Proportional => "proportional", MassesOnly => "masses-only" });
 
 /// How to run the model.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
@@ -156,8 +207,31 @@ pub fn simulate(
     Ok(Simulation { series, summary })
 }
 
+/// As [`simulate`] but keeps no series: `sink` receives each sample's outputs in order as f32 (what a
+/// stored or decimated series holds), so an 8-hour record needs no 800 MB of series.
+pub fn simulate_into(
+    seat_z_ms2: &[f32],
+    fs: SampleRate,
+    body_mass: BodyMass,
+    options: &SpineOptions,
+    mut sink: impl FnMut(&SeriesRow),
+) -> Result<SpineReport, SpineError> {
+    run(seat_z_ms2, fs, body_mass, options, |u, s| {
+        let [a0, a1, a2, a3] = s.acceleration_ms2;
+        sink(&[
+            u as f32,
+            a0 as f32,
+            a1 as f32,
+            a2 as f32,
+            a3 as f32,
+            s.seat_force_n as f32,
+            s.l5s1_force_n as f32,
+        ])
+    })
+}
+
 /// As [`simulate`] but keeps no series: `l5s1_force_n` receives each sample's total L5/S1 force (N) in
-/// order, e.g. for [`crate::irf::ModelRoute::push`], so an 8-hour record needs no 800 MB of series.
+/// order, e.g. for [`crate::irf::ModelRoute::push`].
 pub fn simulate_summary(
     seat_z_ms2: &[f32],
     fs: SampleRate,

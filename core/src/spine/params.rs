@@ -33,13 +33,14 @@ impl Body {
 /// How the model follows a body mass other than the set's nominal one.
 #[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "kebab-case")]
 pub enum MassScaling {
     /// m, k and c all ∝ body_mass / nominal: natural frequencies, damping ratios and transmissibility are
     /// unchanged, forces scale with the mass ratio.
     #[default]
     Proportional,
     /// Only m ∝ body_mass / nominal: natural frequencies change by √(nominal / body_mass).
+    #[serde(alias = "masses_only")]
     MassesOnly,
 }
 
