@@ -177,3 +177,111 @@ fn series_has_the_documented_columns_and_one_row_per_sample() {
         "{max_l5s1} vs {reported}"
     );
 }
+
+/// `--flag <a|b|c>` pairs in a text (the `--help` output or the README's synopsis `[--flag a|b|c]`).
+fn enumerated_options(
+    text: &str,
+    open: Option<char>,
+    close: Option<char>,
+) -> Vec<(String, Vec<String>)> {
+    let mut found = Vec::new();
+    for (i, _) in text.match_indices("--") {
+        let rest = &text[i + 2..];
+        let flag: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '-')
+            .collect();
+        let after = rest[flag.len()..].trim_start_matches(' ');
+        let after = match open {
+            Some(open) => match after.strip_prefix(open) {
+                Some(a) => a,
+                None => continue,
+            },
+            None => after,
+        };
+        let value: String = after
+            .chars()
+            .take_while(|&c| Some(c) != close && !c.is_whitespace() && c != ']')
+            .collect();
+        if value.contains('|') && flag.starts_with(|c: char| c.is_ascii_lowercase()) {
+            found.push((flag, value.split('|').map(str::to_owned).collect()));
+        }
+    }
+    found.sort();
+    found.dedup();
+    found
+}
+
+#[test]
+fn every_documented_value_of_every_enumerated_option_is_accepted() {
+    let help = Command::new(env!("CARGO_BIN_EXE_spinedose"))
+        .args(["analyze", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8(help.stdout).unwrap();
+    let from_help = enumerated_options(&help, Some('<'), Some('>'));
+    let names: Vec<&str> = from_help.iter().map(|(f, _)| f.as_str()).collect();
+    for expected in [
+        "format",
+        "units",
+        "gravity-removal",
+        "integrator",
+        "seat-contact",
+        "mass-scaling",
+        "limits",
+    ] {
+        assert!(
+            names.contains(&expected),
+            "--{expected} missing from --help: {names:?}"
+        );
+    }
+
+    // The README's synopsis offers exactly the spellings `--help` does.
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let from_readme = enumerated_options(&readme, None, None);
+    assert!(
+        from_readme.len() >= 7,
+        "the README's synopsis: {from_readme:?}"
+    );
+    for (flag, values) in &from_readme {
+        let help_values = from_help.iter().find(|(f, _)| f == flag).map(|(_, v)| v);
+        assert_eq!(
+            help_values,
+            Some(values),
+            "README --{flag} {values:?} vs --help"
+        );
+    }
+
+    let json = fixture("seatpad_generic_1000Hz_ms2.csv");
+    let raw = fixture("hvm200_style_raw_7161Hz_f32le_xyz.bin");
+    for (flag, values) in &from_help {
+        for value in values {
+            let out = match (flag.as_str(), value.as_str()) {
+                ("format", "raw-f32le") => analyze(&[
+                    raw.to_str().unwrap(),
+                    "--format",
+                    value,
+                    "--sample-rate",
+                    "7161.458",
+                ]),
+                ("format", "json") => {
+                    let dir = tempfile::tempdir().unwrap();
+                    let p = write(
+                        dir.path(),
+                        "r.txt",
+                        r#"{"sample_rate_hz": 200, "units": "m/s2", "x": [0,1,0,1], "y": [0,0,1,1], "z": [1,0,0,1]}"#,
+                    );
+                    analyze(&[&p, "--format", value])
+                }
+                _ => analyze(&[json.to_str().unwrap(), &format!("--{flag}"), value]),
+            };
+            assert!(
+                out.status.success(),
+                "--{flag} {value}: exit {:?}: {}",
+                out.status.code(),
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+}
