@@ -23,12 +23,15 @@ pub mod iso2631_5;
 pub mod recording;
 /// The report contract: the JSON object `analyze` prints and the API returns.
 pub mod report;
+/// The subject's sex (male | female), which selects ISO 2631-5:2018 Annex C's reference subject.
+pub mod sex;
 /// The 4-body seated-occupant spine model: parameters, state space, RK4 and exact integrators, forces, modes, FRFs.
 pub mod spine;
 
 pub use axes::{Axis, Warning, Xyz};
 pub use exposure::{BodyMass, Exposure, ExposureError, ExposureInput, Subject, SubjectInput};
 pub use recording::{Recording, RecordingError, SampleRate};
+pub use sex::Sex;
 
 /// Standard gravity, m/s² (ISO 80000-3; used for unit conversion and static forces everywhere).
 pub const G_MS2: f64 = 9.80665;
