@@ -19,6 +19,8 @@ pub mod irf;
 pub mod iso2631_1;
 /// ISO 2631-5:2004: lumbar SDOF/RNN responses, peaks, D_k, D_kd, S_ed and R by year.
 pub mod iso2631_5;
+/// ISO 2631-5:2018: clause 5 seat-to-spine filter, D_z, D_zd, Annex C S_d, R by year and injury probability.
+pub mod iso2631_5_2018;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
 /// The report contract: the JSON object `analyze` prints and the API returns.
