@@ -15,7 +15,8 @@
 //! round-off (~10⁻¹³). The digital gain at 0 Hz is normalised to exactly 1 (a 10⁻⁵ correction at 160 Hz).
 //!
 //! Each mode k is one complex recursion w_k[n+1] = λ_k w_k[n] + b_k u[n] with λ_k = e^{p_k T}, and the
-//! output A_z[n] = Σ_k Re w_k[n]: 6 complex multiply-adds per sample, O(1) memory, no record copy. Unlike
+//! output A_z[n] = Σ_k Re w_k[n], run as six real second-order recursions (see [`SpinalFilter`]): O(1)
+//! memory, no record copy. Unlike
 //! a bilinear transform there is no frequency warping (the 420 rad/s pole sits at 0.84 of Nyquist at
 //! 160 Hz), and unlike a hold equivalent no sinc droop; it stays exact for any rate, because every pole is
 //! mapped by the exponential. Poles a user moves far above the record's Nyquist frequency would alias:
@@ -27,22 +28,27 @@ use crate::recording::SampleRate;
 use nalgebra::Complex;
 use std::f64::consts::PI;
 
-/// Number of complex modes (one per pole pair).
+/// Number of modes (one per pole pair).
 const MODES: usize = 6;
 
 /// Streaming realisation of H at one sample rate, started from rest.
+///
+/// Mode k's output v_k = Re w_k, with w_k[n+1] = λ_k w_k[n] + b_k u[n], runs as the real recursion
+/// v_k[n+1] = a1_k v_k[n] − a2_k v_k[n−1] + c0_k u[n] + c1_k u[n−1] (a1 = 2 Re λ, a2 = |λ|², c0 = Re b,
+/// c1 = −Re(b λ̄)): the same filter, but 4 multiplies and one multiply-add on the sample-to-sample chain
+/// instead of a complex multiply-add.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpinalFilter {
     rate: SampleRate,
-    /// λ_k = e^{p_k T}: real and imaginary parts.
-    lambda_re: [f64; MODES],
-    lambda_im: [f64; MODES],
-    /// b_k = 2 T r_k λ_k / g, g the un-normalised digital DC gain.
-    b_re: [f64; MODES],
-    b_im: [f64; MODES],
-    /// State w_k.
-    w_re: [f64; MODES],
-    w_im: [f64; MODES],
+    a1: [f64; MODES],
+    a2: [f64; MODES],
+    c0: [f64; MODES],
+    c1: [f64; MODES],
+    /// v_k[n] and v_k[n−1].
+    v: [f64; MODES],
+    v_prev: [f64; MODES],
+    /// u[n−1].
+    u_prev: f64,
 }
 
 impl SpinalFilter {
@@ -50,21 +56,27 @@ impl SpinalFilter {
     pub fn new(rate: SampleRate, constants: &Constants2018) -> Self {
         let t_s = rate.period_s();
         let modes = partial_fractions(&constants.values().transfer_function);
+        // b_k = 2 T r_k λ_k: the pair's impulse response T (r λ^n+1 + r̄ λ̄^n+1) = Re(b λ^n), n ≥ 0.
         let lambda = modes.map(|(p, _)| (p * t_s).exp());
-        let mut b = [Complex::new(0.0, 0.0); MODES];
-        for (k, &(_, r)) in modes.iter().enumerate() {
-            b[k] = r * lambda[k] * (2.0 * t_s);
-        }
-        // H_d(1) = Σ_k Re(b_k / (1 − λ_k)) (see `frequency_response`), ≈ 1 + Σ_{m≠0} H(j m ω_s).
-        let dc: f64 = (0..MODES).map(|k| (b[k] / (1.0 - lambda[k])).re).sum();
+        let b: [Complex<f64>; MODES] =
+            std::array::from_fn(|k| modes[k].1 * lambda[k] * (2.0 * t_s));
+        let a1 = lambda.map(|l| 2.0 * l.re);
+        let a2 = lambda.map(|l| l.norm_sqr());
+        let c0 = b.map(|v| v.re);
+        let c1: [f64; MODES] = std::array::from_fn(|k| -(b[k] * lambda[k].conj()).re);
+        // Digital gain at 0 Hz, Σ_k (c0 + c1)/(1 − a1 + a2) ≈ 1 + Σ_{m≠0} H(j m ω_s): normalised to 1.
+        let dc: f64 = (0..MODES)
+            .map(|k| (c0[k] + c1[k]) / (1.0 - a1[k] + a2[k]))
+            .sum();
         Self {
             rate,
-            lambda_re: lambda.map(|l| l.re),
-            lambda_im: lambda.map(|l| l.im),
-            b_re: b.map(|v| v.re / dc),
-            b_im: b.map(|v| v.im / dc),
-            w_re: [0.0; MODES],
-            w_im: [0.0; MODES],
+            a1,
+            a2,
+            c0: c0.map(|c| c / dc),
+            c1: c1.map(|c| c / dc),
+            v: [0.0; MODES],
+            v_prev: [0.0; MODES],
+            u_prev: 0.0,
         }
     }
 
@@ -76,33 +88,31 @@ impl SpinalFilter {
     /// causal (h(0) = 0), so sample n's own input first shows in the next output.
     #[inline(always)]
     pub fn step(&mut self, a_ms2: f64) -> f64 {
-        let mut y = 0.0;
+        let v = &self.v;
+        let y = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
         for k in 0..MODES {
-            y += self.w_re[k];
+            let forced =
+                (self.c0[k] * a_ms2 + self.c1[k] * self.u_prev) - self.a2[k] * self.v_prev[k];
+            let next = self.a1[k] * self.v[k] + forced;
+            self.v_prev[k] = self.v[k];
+            self.v[k] = next;
         }
-        for k in 0..MODES {
-            let (re, im) = (self.w_re[k], self.w_im[k]);
-            let (lr, li) = (self.lambda_re[k], self.lambda_im[k]);
-            self.w_re[k] = (lr * re - li * im) + self.b_re[k] * a_ms2;
-            self.w_im[k] = (lr * im + li * re) + self.b_im[k] * a_ms2;
-        }
+        self.u_prev = a_ms2;
         y
     }
 
     /// Whether the state is finite (a non-finite input poisons it for good).
     pub fn is_finite(&self) -> bool {
-        self.w_re.iter().chain(&self.w_im).all(|v| v.is_finite())
+        self.v.iter().chain(&self.v_prev).all(|v| v.is_finite()) && self.u_prev.is_finite()
     }
 
-    /// The digital filter's own frequency response at `f_hz` (z = e^{j2πf/f_s}):
-    /// H_d(z) = Σ_k ½ [b_k z⁻¹/(1 − λ_k z⁻¹) + b̄_k z⁻¹/(1 − λ̄_k z⁻¹)], what [`step`](Self::step) realises.
+    /// The digital filter's own frequency response at `f_hz` (z = e^{j2πf/f_s}), from the coefficients
+    /// [`step`](Self::step) runs: H_d(z) = Σ_k z⁻¹ (c0_k + c1_k z⁻¹) / (1 − a1_k z⁻¹ + a2_k z⁻²).
     pub fn frequency_response(&self, f_hz: f64) -> Complex<f64> {
         let z1 = Complex::from_polar(1.0, -2.0 * PI * f_hz / self.rate.hz());
         (0..MODES)
             .map(|k| {
-                let l = Complex::new(self.lambda_re[k], self.lambda_im[k]);
-                let b = Complex::new(self.b_re[k], self.b_im[k]);
-                (b * z1 / (1.0 - l * z1) + b.conj() * z1 / (1.0 - l.conj() * z1)) * 0.5
+                z1 * (self.c0[k] + z1 * self.c1[k]) / (1.0 - z1 * self.a1[k] + z1 * z1 * self.a2[k])
             })
             .sum()
     }
