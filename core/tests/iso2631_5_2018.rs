@@ -311,7 +311,8 @@ fn max_response_error(fs_hz: f64, f_lo: f64, f_hi: f64) -> f64 {
 #[test]
 fn digital_response_is_bounded_against_the_closed_form() {
     // (rate, bound over 0.1–80 Hz, bound over 0.1–50 Hz). At 160 Hz the bound is H's alias at Nyquist,
-    // |H(80 Hz)| = 0.0056; it falls as H's 1/f¹⁰ roll-off with the rate.
+    // |H(80 Hz)| = 0.0056; it falls as H's 1/f¹⁰ roll-off with the rate, down to the f64 round-off of the
+    // second-order coefficients (10⁻¹² at 1 kHz, 4·10⁻⁹ at the 100 kHz rate ceiling).
     for (fs, full, to_50) in [
         (160.0, 5.7e-3, 3.0e-4),
         (200.0, 1.3e-4, 2.0e-5),
@@ -319,6 +320,8 @@ fn digital_response_is_bounded_against_the_closed_form() {
         (320.0, 2e-7, 1e-7),
         (1000.0, 1e-11, 1e-11),
         (1280.0, 1e-11, 1e-11),
+        (10_000.0, 1e-10, 1e-10),
+        (100_000.0, 1e-8, 1e-8),
     ] {
         let e_full = max_response_error(fs, 0.1, 80.0);
         let e_50 = max_response_error(fs, 0.1, 50.0);

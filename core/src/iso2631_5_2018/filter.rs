@@ -1,8 +1,8 @@
 //! The clause 5.2 transfer function as a streaming digital filter: the impulse-invariant discretisation of
 //! H(s) in modal (parallel first-order complex) form.
 //!
-//! H(s) = Σ_k [r_k/(s − p_k) + conj] (six underdamped pole pairs, [`partial_fractions`]) has the impulse
-//! response h(t) = Σ_k 2 Re(r_k e^{p_k t}). The filter's impulse response is T·h(nT) exactly, so
+//! H(s) = Σ_k [r_k/(s − p_k) + conj] (six underdamped pole pairs and their partial-fraction residues) has
+//! the impulse response h(t) = Σ_k 2 Re(r_k e^{p_k t}). The filter's impulse response is T·h(nT) exactly, so
 //!
 //! ```text
 //! H_d(e^{jωT}) = Σ_m H(j(ω + m ω_s))        (Poisson summation; h(0+) = 0 as H has relative degree 10)
@@ -11,16 +11,16 @@
 //! and the only departure from the closed form is the aliasing of H above the Nyquist frequency:
 //! |H_d − H| ≤ Σ_{m≠0} |H(j(ω + m ω_s))|, which H's 1/ω¹⁰ roll-off makes small. Measured over 0.1–80 Hz
 //! (`core/tests/iso2631_5_2018.rs`): at 160 Hz ≤ 5.7·10⁻³ (the alias at Nyquist equals |H(80 Hz)| =
-//! 0.0056) and ≤ 3·10⁻⁴ up to 50 Hz; at 200 Hz ≤ 1.3·10⁻⁴; at ≥ 320 Hz ≤ 2·10⁻⁷; at ≥ 1 kHz the f64
-//! round-off (~10⁻¹³). The digital gain at 0 Hz is normalised to exactly 1 (a 10⁻⁵ correction at 160 Hz).
+//! 0.0056) and ≤ 3·10⁻⁴ up to 50 Hz; at 200 Hz ≤ 1.3·10⁻⁴; at ≥ 320 Hz ≤ 2·10⁻⁷; from 1 kHz only the
+//! f64 round-off of the coefficients is left (10⁻¹² at 1 kHz, 4·10⁻⁹ at 100 kHz). The digital gain at
+//! 0 Hz is normalised to exactly 1 (a 10⁻⁵ correction at 160 Hz).
 //!
 //! Each mode k is one complex recursion w_k[n+1] = λ_k w_k[n] + b_k u[n] with λ_k = e^{p_k T}, and the
 //! output A_z[n] = Σ_k Re w_k[n], run as six real second-order recursions (see [`SpinalFilter`]): O(1)
-//! memory, no record copy. Unlike
-//! a bilinear transform there is no frequency warping (the 420 rad/s pole sits at 0.84 of Nyquist at
-//! 160 Hz), and unlike a hold equivalent no sinc droop; it stays exact for any rate, because every pole is
-//! mapped by the exponential. Poles a user moves far above the record's Nyquist frequency would alias:
-//! [`SpinalFilter::frequency_response`] shows by how much.
+//! memory, no record copy. Unlike a bilinear transform there is no frequency warping (the 420 rad/s pole
+//! sits at 0.84 of Nyquist at 160 Hz), and unlike a hold equivalent no sinc droop: every pole is mapped
+//! exactly by the exponential at any rate. Poles a user moves far above the record's Nyquist frequency
+//! would alias: [`SpinalFilter::frequency_response`] shows by how much.
 
 use super::constants::Constants2018;
 use super::transfer::partial_fractions;
