@@ -9,7 +9,8 @@ use crate::sex::Sex;
 use serde::{Deserialize, Serialize};
 
 /// Provenance of [`Constants2018::default`].
-pub const DEFAULT_SOURCE: &str = "phonometry docs/multiple-shock-vibration.md; de la Hoz-Torres et al. 2022; standard not consulted";
+pub const DEFAULT_SOURCE: &str = "phonometry docs/multiple-shock-vibration.md; de la Hoz-Torres et al. 2022; \
+standard not consulted";
 
 /// One quadratic factor 1 + 2ζ (jω/ω_n) + (jω/ω_n)² of the clause 5 transfer function.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

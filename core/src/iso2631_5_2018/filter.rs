@@ -15,8 +15,8 @@
 //! f64 round-off of the coefficients is left (10⁻¹² at 1 kHz, 4·10⁻⁹ at 100 kHz). The digital gain at
 //! 0 Hz is normalised to exactly 1 (a 10⁻⁵ correction at 160 Hz).
 //!
-//! Each mode k is one complex recursion w_k[n+1] = λ_k w_k[n] + b_k u[n] with λ_k = e^{p_k T}, and the
-//! output A_z[n] = Σ_k Re w_k[n], run as six real second-order recursions (see [`SpinalFilter`]): O(1)
+//! Each mode k is one complex recursion `w_k[n+1] = λ_k w_k[n] + b_k u[n]` with λ_k = e^{p_k T}, and the
+//! output `A_z[n] = Σ_k Re w_k[n]`, run as six real second-order recursions (see [`SpinalFilter`]): O(1)
 //! memory, no record copy. Unlike a bilinear transform there is no frequency warping (the 420 rad/s pole
 //! sits at 0.84 of Nyquist at 160 Hz), and unlike a hold equivalent no sinc droop: every pole is mapped
 //! exactly by the exponential at any rate. Poles a user moves far above the record's Nyquist frequency
@@ -33,8 +33,8 @@ const MODES: usize = 6;
 
 /// Streaming realisation of H at one sample rate, started from rest.
 ///
-/// Mode k's output v_k = Re w_k, with w_k[n+1] = λ_k w_k[n] + b_k u[n], runs as the real recursion
-/// v_k[n+1] = a1_k v_k[n] − a2_k v_k[n−1] + c0_k u[n] + c1_k u[n−1] (a1 = 2 Re λ, a2 = |λ|², c0 = Re b,
+/// Mode k's output v_k = Re w_k, with `w_k[n+1] = λ_k w_k[n] + b_k u[n]`, runs as the real recursion
+/// `v_k[n+1] = a1_k v_k[n] − a2_k v_k[n−1] + c0_k u[n] + c1_k u[n−1]` (a1 = 2 Re λ, a2 = |λ|², c0 = Re b,
 /// c1 = −Re(b λ̄)): the same filter, but 4 multiplies and one multiply-add on the sample-to-sample chain
 /// instead of a complex multiply-add.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,10 +44,10 @@ pub struct SpinalFilter {
     a2: [f64; MODES],
     c0: [f64; MODES],
     c1: [f64; MODES],
-    /// v_k[n] and v_k[n−1].
+    /// `v_k[n]` and `v_k[n−1]`.
     v: [f64; MODES],
     v_prev: [f64; MODES],
-    /// u[n−1].
+    /// `u[n−1]`.
     u_prev: f64,
 }
 
@@ -84,7 +84,7 @@ impl SpinalFilter {
         self.rate
     }
 
-    /// A_z[n] from the past inputs, then takes the seat sample a_z[n] (m/s²): the response is strictly
+    /// `A_z[n]` from the past inputs, then takes the seat sample `a_z[n]` (m/s²): the response is strictly
     /// causal (h(0) = 0), so sample n's own input first shows in the next output.
     #[inline(always)]
     pub fn step(&mut self, a_ms2: f64) -> f64 {

@@ -14,6 +14,7 @@
 //! [`risk`]: crate::iso2631_5_2018::risk
 //! [`report`]: crate::iso2631_5_2018::report
 //! [`evaluate`]: crate::iso2631_5_2018::evaluate
+//! [`Constants2018`]: crate::iso2631_5_2018::Constants2018
 
 pub mod constants;
 pub mod dose;
