@@ -61,10 +61,10 @@ count even when cut by the record";
 
 const TRANSFER_FUNCTION: &str = "clause 5.2 H(jω) (zero 34 rad/s ζ 0.35; poles 31/0.21, 230/0.88, 260/0.80, \
 320/0.40, 380/0.75, 420/0.65 unless the constants say otherwise) realised at the record's rate by impulse \
-invariance in modal form: six complex first-order recursions λ_k = e^{p_k T} from H's partial fractions, f64, \
-gain at 0 Hz normalised to 1; no frequency warping or hold droop, the departure from the closed form is \
-H's aliasing above Nyquist: |H_d − H| ≤ 5.7e-3 over 0.1–80 Hz at 160 Hz (≤ 3e-4 to 50 Hz), ≤ 2e-7 from \
-320 Hz";
+invariance: H's six pole pairs and partial-fraction residues, λ_k = e^{p_k T}, each mode run as a real \
+second-order recursion in f64, gain at 0 Hz normalised to 1; no frequency warping or hold droop, the departure \
+from the closed form is H's aliasing above Nyquist: |H_d − H| ≤ 5.7e-3 over 0.1–80 Hz at 160 Hz (≤ 3e-4 to \
+50 Hz), ≤ 1.3e-4 at 200 Hz, ≤ 2e-7 from 320 Hz, coefficient round-off only from 1 kHz (≤ 4e-9 at 100 kHz)";
 
 const INITIAL_STATE: &str = "the filter starts at rest; A_z is taken at the record's samples only (the response \
 ringing after the last sample is not counted, the record is not treated as periodic)";
