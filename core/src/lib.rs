@@ -21,18 +21,23 @@ pub mod irf;
 pub mod iso2631_1;
 /// ISO 2631-5:2004: lumbar SDOF/RNN responses, peaks, D_k, D_kd, S_ed and R by year.
 pub mod iso2631_5;
+/// ISO 2631-5:2018: clause 5 seat-to-spine filter, D_z, D_zd, Annex C S_d, R by year and injury probability.
+pub mod iso2631_5_2018;
 /// The assessment request as clients write it (exposure, subject, options) and its one parser.
 pub mod options;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
 /// The report contract: the JSON object `analyze` prints and the API returns.
 pub mod report;
+/// The subject's sex (male | female), which selects ISO 2631-5:2018 Annex C's reference subject.
+pub mod sex;
 /// The 4-body seated-occupant spine model: parameters, state space, RK4 and exact integrators, forces, modes, FRFs.
 pub mod spine;
 
 pub use axes::{Axis, Warning, Xyz};
 pub use exposure::{BodyMass, Exposure, ExposureError, ExposureInput, Subject, SubjectInput};
 pub use recording::{Recording, RecordingError, SampleRate};
+pub use sex::Sex;
 
 /// Standard gravity, m/s² (ISO 80000-3; used for unit conversion and static forces everywhere).
 pub const G_MS2: f64 = 9.80665;
