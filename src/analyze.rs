@@ -14,7 +14,7 @@ use spinedose_core::condition::GravityRemoval;
 use spinedose_core::ingest::{AxisMap, Format, IngestOptions, Units};
 use spinedose_core::options::{AssessmentInput, Limits, OptionsInput};
 use spinedose_core::spine::{Integrator, MassScaling, SeatContact, SeriesSink};
-use spinedose_core::{Exposure, ExposureInput, SampleRate, SubjectInput};
+use spinedose_core::{Exposure, ExposureInput, SampleRate, Sex, SubjectInput};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -67,6 +67,13 @@ pub struct AnalyzeArgs {
     /// The operator's age for the IRF's σ_u(age), years [default: age-start + exposure-years].
     #[arg(long, value_name = "YEARS")]
     pub age: Option<f64>,
+    /// The operator's sex: ISO 2631-5:2018 Annex C's reference male or female.
+    #[arg(long, value_name = "male|female", default_value_t = Sex::default(),
+          value_parser = named::<Sex>(&Sex::NAMES))]
+    pub sex: Sex,
+    /// ISO 2631-5:2018 constants as JSON (the reference values when absent; see `spinedose constants-2018`).
+    #[arg(long, value_name = "FILE.json")]
+    pub iso2631_5_2018_constants: Option<PathBuf>,
     /// The operator's body mass in kg (scales the spine model).
     #[arg(long, value_name = "KG", default_value_t = spinedose_core::BodyMass::DEFAULT_KG)]
     pub body_mass_kg: f64,
@@ -107,6 +114,7 @@ impl AnalyzeArgs {
             subject: SubjectInput {
                 age_years: self.age,
                 body_mass_kg: Some(self.body_mass_kg),
+                sex: Some(self.sex),
             },
             options: OptionsInput {
                 gravity_removal: Some(self.gravity_removal),
@@ -145,10 +153,14 @@ pub fn run(args: AnalyzeArgs) -> ExitCode {
 
 fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
     let name = args.file.display().to_string();
-    let options = args
+    let mut options = args
         .assessment_input()
         .parse()
         .map_err(|e| usage(format!("option --{}: {}", cli_flag(e.field), e.message)))?;
+    if let Some(path) = &args.iso2631_5_2018_constants {
+        options.constants_2018 = crate::constants::load_2018(path)
+            .map_err(|e| usage(format!("option --iso2631-5-2018-constants: {e}")))?;
+    }
     let sample_rate = args
         .sample_rate
         .map(SampleRate::new)

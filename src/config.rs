@@ -30,6 +30,14 @@ pub struct ServeConfig {
     /// On shutdown, how long running jobs may take to finish before they are released to the queue, in seconds.
     #[arg(long, env = "SPINEDOSE_SHUTDOWN_GRACE_S", default_value_t = 10.0)]
     pub shutdown_grace_s: f64,
+    /// ISO 2631-5:2018 constants as JSON for every assessment (the built-in reference values when absent;
+    /// `spinedose constants-2018` prints them).
+    #[arg(
+        long,
+        env = "SPINEDOSE_ISO2631_5_2018_CONSTANTS",
+        value_name = "FILE.json"
+    )]
+    pub iso2631_5_2018_constants: Option<PathBuf>,
     /// Test hook: a worker holds each job this long (heartbeating) before computing, so a crash test can
     /// kill the process while a job runs.
     #[arg(
@@ -53,6 +61,7 @@ impl ServeConfig {
             lease_s: 30.0,
             max_attempts: 3,
             shutdown_grace_s: 10.0,
+            iso2631_5_2018_constants: None,
             debug_job_delay_ms: 0,
         }
     }

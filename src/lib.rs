@@ -9,6 +9,8 @@ pub mod analyze;
 pub mod cli;
 /// Settings of `spinedose serve` (flags and `SPINEDOSE_*` environment variables).
 pub mod config;
+/// Correctable standards' constants: ISO 2631-5:2018's from a JSON file.
+pub mod constants;
 /// The HTTP layer: router, one file per resource, problem+json errors, auth, OpenAPI.
 pub mod http;
 /// Typed ids of stored rows (recordings, assessments).

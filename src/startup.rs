@@ -35,6 +35,8 @@ pub enum StartError {
         addr: SocketAddr,
         source: std::io::Error,
     },
+    #[error("--iso2631-5-2018-constants: {0}")]
+    Constants(String),
     #[error("cannot write {path}: {source}")]
     KeyFile {
         path: PathBuf,
@@ -88,6 +90,10 @@ impl Application {
 
     /// Builds the application with another computation (tests: a panicking one).
     pub async fn build_with(config: ServeConfig, compute: Compute) -> Result<Self, StartError> {
+        let constants_2018 = match &config.iso2631_5_2018_constants {
+            Some(path) => crate::constants::load_2018(path).map_err(StartError::Constants)?,
+            None => Default::default(),
+        };
         let store = Store::open(&config.data_dir).await?;
         let initial_key = store.create_initial_key().await?;
         if let Some(key) = &initial_key {
@@ -111,6 +117,7 @@ impl Application {
             notify,
             shutdown: shutdown_rx,
             grace: config.shutdown_grace(),
+            constants_2018: Arc::new(constants_2018),
         };
         let listener = TcpListener::bind(config.bind)
             .await

@@ -16,6 +16,7 @@ use crate::exposure::{Exposure, Subject};
 use crate::irf::{self, IrfParams};
 use crate::iso2631_1::{self, LimitProfile};
 use crate::iso2631_5;
+use crate::iso2631_5_2018::{self, Constants2018};
 use crate::options::Limits;
 use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report};
@@ -35,6 +36,8 @@ pub struct AssessmentOptions {
     pub limits: LimitProfile,
     /// The name `limits` was chosen by (a custom profile keeps the name of the one it started from).
     pub limits_name: Limits,
+    /// ISO 2631-5:2018's constants (the reference values unless a user holding the standard corrects them).
+    pub constants_2018: Constants2018,
     pub irf: IrfParams,
 }
 
@@ -47,6 +50,7 @@ impl AssessmentOptions {
             spine: SpineOptions::default(),
             limits: LimitProfile::default(),
             limits_name: Limits::default(),
+            constants_2018: Constants2018::default(),
             irf: IrfParams::default(),
         }
     }
@@ -116,6 +120,10 @@ pub fn assess(
             None
         }
     };
+    progress(0.85);
+
+    let iso2631_5_2018 =
+        evaluate_iso2631_5_2018(&rec, options, spine_report.as_ref(), &mut warnings);
     progress(0.9);
     // Without a model run the IRF keeps its seat route only.
     let model_route = spine_report
@@ -138,6 +146,7 @@ pub fn assess(
         exposure: ExposureSection::new(&options.exposure, &options.subject),
         iso2631_1,
         iso2631_5,
+        iso2631_5_2018,
         spine: spine_report,
         irf: Some(irf),
     }
@@ -206,6 +215,56 @@ fn evaluate_iso2631_5(
             warnings.push(Warning::new(
                 "iso2631_5_omitted",
                 format!("ISO 2631-5 not evaluated: {e}"),
+            ));
+            None
+        }
+    }
+}
+
+/// ISO 2631-5:2018 at the recording's own rate (its filter needs no resampling); the clause 4 regime takes
+/// the spine model's seat contact, or "kept" when the model did not run (with a warning).
+fn evaluate_iso2631_5_2018(
+    rec: &Recording,
+    options: &AssessmentOptions,
+    spine: Option<&spine::SpineReport>,
+    warnings: &mut Vec<Warning>,
+) -> Option<iso2631_5_2018::Iso2631_5_2018Report> {
+    let contact_lost = match spine {
+        Some(s) => s.negative_seat_force,
+        None => {
+            if rec.rate().hz() >= iso2631_5_2018::MIN_RATE_HZ {
+                warnings.push(Warning::new(
+                    "iso2631_5_2018_contact_unknown",
+                    "ISO 2631-5:2018 regime judged by the seat peaks alone: the spine model did not run, so loss of seat contact is unknown",
+                ));
+            }
+            false
+        }
+    };
+    match iso2631_5_2018::evaluate(
+        rec.axis(Axis::Z),
+        rec.rate(),
+        &options.exposure,
+        options.subject.sex(),
+        contact_lost,
+        &options.constants_2018,
+    ) {
+        Ok(mut section) => {
+            section.conventions.gravity_removal = Some(options.gravity_removal.as_str().to_owned());
+            section.conventions.resampler =
+                Some("none: the clause 5 filter runs at the recording's own rate".to_owned());
+            if options.gravity_removal == GravityRemoval::None {
+                warnings.push(Warning::new(
+                    "iso2631_5_2018_gravity_kept",
+                    "ISO 2631-5:2018's filter passes 0 Hz with gain 1: with gravity removal `none`, any offset (gravity) in the z signal enters its peaks and doses",
+                ));
+            }
+            Some(section)
+        }
+        Err(e) => {
+            warnings.push(Warning::new(
+                "iso2631_5_2018_omitted",
+                format!("ISO 2631-5:2018 not evaluated: {e}"),
             ));
             None
         }

@@ -3,6 +3,7 @@
 //! Field names match the report's `exposure` section and the API's request body, so an error can name the
 //! field the user typed.
 
+use crate::sex::Sex;
 use serde::{Deserialize, Serialize};
 
 /// ISO 2631-5:2004 S_ui = 6.75 − 0.066 (b + i) MPa must stay above c = 0.25 MPa for every year i ≤ n,
@@ -168,11 +169,13 @@ impl Default for BodyMass {
     }
 }
 
-/// The operator: age (for the IRF's σ_u(age)) and body mass (for the spine model's scaling).
+/// The operator: age (for the IRF's σ_u(age)), body mass (for the spine model's scaling) and sex (ISO
+/// 2631-5:2018 Annex C's reference subject).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Subject {
     age_years: f64,
     body_mass: BodyMass,
+    sex: Sex,
 }
 
 impl Subject {
@@ -199,7 +202,16 @@ impl Subject {
         Ok(Self {
             age_years: age,
             body_mass,
+            sex: Sex::default(),
         })
+    }
+
+    pub fn with_sex(self, sex: Sex) -> Self {
+        Self { sex, ..self }
+    }
+
+    pub fn sex(&self) -> Sex {
+        self.sex
     }
 
     pub fn age_years(&self) -> f64 {
@@ -239,13 +251,19 @@ impl ExposureInput {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SubjectInput {
+    /// Years, above 0 and at most 120 [default: age_start_years + exposure_years].
     pub age_years: Option<f64>,
+    /// 20–300 kg [default: 75].
+    #[cfg_attr(feature = "openapi", schema(minimum = 20, maximum = 300))]
     pub body_mass_kg: Option<f64>,
+    /// `male` (default) or `female`: ISO 2631-5:2018 Annex C's reference subject.
+    pub sex: Option<Sex>,
 }
 
 impl SubjectInput {
     pub fn parse(&self, exposure: &Exposure) -> Result<Subject, ExposureError> {
-        Subject::new(self.age_years, self.body_mass_kg, exposure)
+        Ok(Subject::new(self.age_years, self.body_mass_kg, exposure)?
+            .with_sex(self.sex.unwrap_or_default()))
     }
 }
 

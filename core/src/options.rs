@@ -128,6 +128,7 @@ impl AssessmentInput {
             subject: SubjectInput {
                 age_years: Some(s.age_years()),
                 body_mass_kg: Some(s.body_mass().kg()),
+                sex: Some(s.sex()),
             },
             options: OptionsInput {
                 gravity_removal: Some(options.gravity_removal),
@@ -147,7 +148,7 @@ mod tests {
     #[test]
     fn every_option_reaches_the_parsed_options() {
         let input: AssessmentInput = serde_json::from_str(
-            r#"{"exposure":{"daily_exposure_h":6},"subject":{"body_mass_kg":82},
+            r#"{"exposure":{"daily_exposure_h":6},"subject":{"body_mass_kg":82,"sex":"female"},
                 "options":{"gravity_removal":"none","integrator":"exact","seat_contact":"compression-only",
                            "mass_scaling":"masses-only","limits":"de"}}"#,
         )
@@ -160,6 +161,7 @@ mod tests {
         assert_eq!(o.limits.a8_limit_ms2.z, 0.8);
         assert_eq!(o.exposure.daily_exposure_h(), 6.0);
         assert_eq!(o.subject.body_mass().kg(), 82.0);
+        assert_eq!(o.subject.sex(), crate::Sex::Female);
         // normalising and parsing again changes nothing
         let again = AssessmentInput::normalized(&o).parse().unwrap();
         assert_eq!(

@@ -8,6 +8,8 @@ use crate::exposure::{Exposure, Subject};
 use crate::irf::IrfReport;
 use crate::iso2631_1::Iso2631_1Report;
 use crate::iso2631_5::Iso2631_5Report;
+use crate::iso2631_5_2018::Iso2631_5_2018Report;
+use crate::sex::Sex;
 use crate::spine::SpineReport;
 use serde::{Deserialize, Serialize};
 
@@ -19,7 +21,10 @@ pub struct Report {
     pub input: InputSection,
     pub exposure: ExposureSection,
     pub iso2631_1: Option<Iso2631_1Report>,
+    /// ISO 2631-5:2004 (edition "2004"): never mixed with the 2018 section.
     pub iso2631_5: Option<Iso2631_5Report>,
+    /// ISO 2631-5:2018 (edition "2018"): vertical axis, sex-specific risk and injury probability.
+    pub iso2631_5_2018: Option<Iso2631_5_2018Report>,
     pub spine: Option<SpineReport>,
     pub irf: Option<IrfReport>,
 }
@@ -52,6 +57,7 @@ pub struct ExposureSection {
     pub exposure_years: u32,
     pub age_years: f64,
     pub body_mass_kg: f64,
+    pub sex: Sex,
 }
 
 impl ExposureSection {
@@ -63,6 +69,7 @@ impl ExposureSection {
             exposure_years: exposure.exposure_years(),
             age_years: subject.age_years(),
             body_mass_kg: subject.body_mass().kg(),
+            sex: subject.sex(),
         }
     }
 }

@@ -28,6 +28,10 @@ pub enum Command {
     Analyze(crate::analyze::AnalyzeArgs),
     /// Print the OpenAPI document (YAML).
     Openapi,
+    /// Print the built-in ISO 2631-5:2018 constants as JSON (edit a copy, pass it with
+    /// `--iso2631-5-2018-constants`).
+    #[command(name = "constants-2018")]
+    Constants2018,
     /// Manage API keys.
     Keys {
         /// Directory holding the database (as for `serve`).
@@ -72,6 +76,16 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Openapi => match crate::http::openapi::openapi_yaml() {
             Ok(yaml) => {
                 print!("{yaml}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Command::Constants2018 => match crate::constants::default_2018_json() {
+            Ok(json) => {
+                println!("{json}");
                 ExitCode::SUCCESS
             }
             Err(e) => {

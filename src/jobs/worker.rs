@@ -3,6 +3,7 @@ use super::{FailureKind, JobFailure};
 use crate::pipeline::{self, Computed};
 use crate::store::Store;
 use spinedose_core::assessment::AssessmentOptions;
+use spinedose_core::iso2631_5_2018::Constants2018;
 use spinedose_core::{Recording, Warning};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
@@ -36,6 +37,8 @@ pub struct WorkerContext {
     pub shutdown: watch::Receiver<bool>,
     /// How long a running job may still take after shutdown before it is released.
     pub grace: Duration,
+    /// ISO 2631-5:2018's constants for every assessment (`serve --iso2631-5-2018-constants`).
+    pub constants_2018: Arc<Constants2018>,
 }
 
 /// `n` workers: each an async loop that claims a job and computes it on a blocking thread, so at most
@@ -97,7 +100,10 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
     let started = Instant::now();
     tracing::info!("job claimed");
     let options = match job.request.parse() {
-        Ok(o) => o,
+        Ok(mut o) => {
+            o.constants_2018 = (*ctx.constants_2018).clone();
+            o
+        }
         Err(e) => {
             // Validated at submission; only a changed validation rule gets here.
             let failure = JobFailure::new(
