@@ -142,6 +142,17 @@ impl IngestError {
     }
 }
 
+/// A cell as an error message quotes it: trimmed, cut to 40 characters.
+pub(super) fn show_cell(cell: &[u8]) -> String {
+    let s = String::from_utf8_lossy(cell);
+    let s = s.trim();
+    if s.chars().count() > 40 {
+        format!("{}…", s.chars().take(40).collect::<String>())
+    } else {
+        s.to_string()
+    }
+}
+
 impl std::fmt::Display for IngestError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let mut located = false;

@@ -5,8 +5,13 @@
 //! when T is not a whole multiple of the stamps' resolution r, when |d − T| < r: rounded stamps move a
 //! step by up to one unit of their own resolution (ms ISO stamps at 400 Hz step 2 or 3 ms). Steps are kept as a histogram of distinct values (regular files have
 //! one to three), so the check streams in constant memory and still names the first line of a bad step.
+//!
+//! A time cell is read by one set of rules ([`TimeColumn`]), whichever path of the CSV reader meets it: an
+//! ISO 8601 stamp is seconds after the first stamp, a number must be finite, the first
+//! [`RESOLUTION_ROWS`] rows measure the stamps' resolution r, and every value steps the checker.
 
-use super::error::{IngestError, IngestErrorKind};
+use super::error::{IngestError, IngestErrorKind, show_cell};
+use super::number;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -361,6 +366,147 @@ impl TimeChecker {
             irregular,
             typical_step_s: typical * seconds_per_unit,
         })
+    }
+}
+
+/// Data rows whose time cells measure the stamps' resolution r; later rows only step the checker.
+pub const RESOLUTION_ROWS: u64 = 1000;
+
+/// The first ISO stamp; later stamps are seconds after it.
+#[derive(Clone, Copy, Debug)]
+struct IsoOrigin {
+    unix_s: i64,
+    nanos: u32,
+}
+
+/// A time column being read, one cell per data row: its kind, origin and regularity checker.
+#[derive(Debug)]
+pub struct TimeColumn {
+    /// 0-based position of the column in its row.
+    pub index: usize,
+    pub kind: TimeKind,
+    pub checker: TimeChecker,
+    /// Column name for located errors.
+    field: String,
+    iso_origin: Option<IsoOrigin>,
+    first_value: Option<f64>,
+}
+
+impl TimeColumn {
+    /// `keep_values`: keep every stamp for interpolation of an irregular record.
+    pub fn new(index: usize, field: String, kind: TimeKind, keep_values: bool) -> Self {
+        Self {
+            index,
+            kind,
+            checker: TimeChecker::new(keep_values),
+            field,
+            iso_origin: None,
+            first_value: None,
+        }
+    }
+
+    /// The text of one time cell of data row `row` (1-based) on physical line `line`: an ISO 8601 stamp
+    /// in an [`TimeKind::Iso8601`] column, else a whole decimal number with `decimal` as its mark.
+    pub fn push_cell(
+        &mut self,
+        cell: &[u8],
+        decimal: u8,
+        row: u64,
+        line: u64,
+    ) -> Result<(), IngestError> {
+        if self.kind == TimeKind::Iso8601 {
+            return self.push_iso(cell, row, line);
+        }
+        let cell = cell.trim_ascii();
+        match number::parse_partial(cell, decimal) {
+            Some((v, used)) if used == cell.len() => self.push_number(v, cell, row, line),
+            _ => {
+                let message = if cell.is_empty() {
+                    "empty time cell".to_string()
+                } else {
+                    format!("time is not a number: {:?}", show_cell(cell))
+                };
+                Err(self.error(IngestErrorKind::NotANumber, message, line))
+            }
+        }
+    }
+
+    /// A numeric time cell already read as `v`; `cell` is its text (its decimals give the resolution).
+    #[inline]
+    pub fn push_number(
+        &mut self,
+        v: f64,
+        cell: &[u8],
+        row: u64,
+        line: u64,
+    ) -> Result<(), IngestError> {
+        if !v.is_finite() {
+            return Err(self.error(
+                IngestErrorKind::NonFinite,
+                format!("time is not a finite number: {v}"),
+                line,
+            ));
+        }
+        if row <= RESOLUTION_ROWS {
+            self.checker
+                .note_resolution(decimal_resolution(cell.trim_ascii()));
+        }
+        if self.first_value.is_none() {
+            self.first_value = Some(v);
+        }
+        self.checker
+            .push(v, line, &self.field, self.index as u64 + 1)
+    }
+
+    /// The hot path of [`Self::push_number`] for rows past the first [`RESOLUTION_ROWS`]: a finite
+    /// `t` whose step falls in the previous step's bin ([`TimeChecker::push_fast`]). `false`: use
+    /// `push_number`, which also reports every error.
+    #[inline(always)]
+    pub fn push_fast(&mut self, t: f64) -> bool {
+        if self.first_value.is_none() {
+            self.first_value = Some(t);
+        }
+        self.checker.push_fast(t)
+    }
+
+    fn push_iso(&mut self, cell: &[u8], row: u64, line: u64) -> Result<(), IngestError> {
+        let Some(stamp) = std::str::from_utf8(cell).ok().and_then(parse_iso8601) else {
+            return Err(self.error(
+                IngestErrorKind::BadTimestamp,
+                format!("not an ISO 8601 time: {:?}", show_cell(cell)),
+                line,
+            ));
+        };
+        let origin = *self.iso_origin.get_or_insert(IsoOrigin {
+            unix_s: stamp.unix_s,
+            nanos: stamp.nanos,
+        });
+        if row <= RESOLUTION_ROWS {
+            self.checker
+                .note_resolution(10f64.powi(-(stamp.fraction_digits.min(9) as i32)));
+        }
+        let t = (stamp.unix_s - origin.unix_s) as f64
+            + (f64::from(stamp.nanos) - f64::from(origin.nanos)) * 1e-9;
+        self.checker
+            .push(t, line, &self.field, self.index as u64 + 1)
+    }
+
+    /// Unix time of the first sample, s, when the column holds absolute times.
+    pub fn start_unix_s(&self) -> Option<f64> {
+        match (self.kind, self.iso_origin, self.first_value) {
+            (TimeKind::Iso8601, Some(o), _) => Some(o.unix_s as f64 + f64::from(o.nanos) * 1e-9),
+            (TimeKind::EpochMillis, _, Some(v)) => Some(v * 1e-3),
+            (TimeKind::EpochSeconds, _, Some(v)) => Some(v),
+            _ => None,
+        }
+    }
+
+    #[cold]
+    fn error(&self, kind: IngestErrorKind, message: String, line: u64) -> IngestError {
+        IngestError::new(kind, message)
+            .at_line(line)
+            .at_column(self.index as u64 + 1)
+            .with_field(self.field.as_str())
     }
 }
 
