@@ -171,7 +171,8 @@ paths:
       - assessments
       summary: |-
         An SVG plot of a done assessment: `seat_acceleration`, `l5s1_force`, `seat_force`, `r_by_year`
-        (with the ISO 2631-5 R bands 0.8 and 1.2), `irf_curve` (with the 30 % line).
+        (ISO 2631-5:2004, with the R bands 0.8 and 1.2), `r_by_year_2018` (with the R of 10 / 50 / 90 % injury
+        probability for the subject's sex), `irf_curve` (with the 30 % line).
       operationId: plot
       parameters:
       - name: id
@@ -760,6 +761,75 @@ components:
           type: number
           format: double
           description: Rate of the lumbar models, Hz (always 160).
+    Conventions2018:
+      type: object
+      description: |-
+        How the section was obtained; the fields marked "set by the caller" describe steps done before
+        [`evaluate`](super::evaluate), which cannot see them.
+      required:
+      - peak_rule
+      - sampling_rate_hz
+      - transfer_function
+      - initial_state
+      - dose_scaling
+      - measured_s
+      - daily_exposure_s
+      - year_ages
+      - regime_rule
+      - max_abs_seat_z_ms2
+      - seat_contact_lost
+      - r_risk_rule
+      properties:
+        daily_exposure_s:
+          type: number
+          format: double
+          description: t_d, the daily exposure D_zd is scaled to, s.
+        dose_scaling:
+          type: string
+          description: How t_m and t_d enter D_zd.
+        gravity_removal:
+          type:
+          - string
+          - 'null'
+          description: DC/gravity removal applied to the seat signal (set by the caller; H passes 0 Hz with gain 1).
+        initial_state:
+          type: string
+          description: Initial state of the filter and the record's ends.
+        max_abs_seat_z_ms2:
+          type: number
+          format: double
+          description: The largest |a_z| of the seat signal given, m/s² (the regime's peak criterion).
+        measured_s:
+          type: number
+          format: double
+          description: t_m = N / f_s, the measured duration D_z was computed over, s.
+        peak_rule:
+          type: string
+          description: The half-cycle peak rule ([`PEAK_RULE`](super::PEAK_RULE)).
+        r_risk_rule:
+          type: string
+          description: The rule of `r_risk` ([`R_RISK_RULE`](super::R_RISK_RULE)).
+        regime_rule:
+          type: string
+          description: The clause 4 regime rule ([`REGIME_RULE`](super::REGIME_RULE)).
+        resampler:
+          type:
+          - string
+          - 'null'
+          description: Resampling applied before, if any (set by the caller).
+        sampling_rate_hz:
+          type: number
+          format: double
+          description: 'Rate the spinal response was computed at: the record''s own, Hz.'
+        seat_contact_lost:
+          type: boolean
+          description: The contact-lost flag the caller passed (the spine model's).
+        transfer_function:
+          type: string
+          description: How H(jω) was realised in the time domain, and its error bound.
+        year_ages:
+          type: string
+          description: The ages at which S_u,i is taken.
     CurvePoint:
       type: object
       description: One point of the IRF-vs-acceleration curve.
@@ -778,6 +848,11 @@ components:
       description: The edition the result follows; serialises as `"2004"`.
       enum:
       - '2004'
+    Edition2018:
+      type: string
+      description: The edition the section follows; serialises as `"2018"`.
+      enum:
+      - '2018'
     Eu2002_44:
       type: object
       description: Directive 2002/44/EC classes (strict >) under the report's profile.
@@ -824,6 +899,7 @@ components:
       - exposure_years
       - age_years
       - body_mass_kg
+      - sex
       properties:
         age_start_years:
           type: number
@@ -844,6 +920,8 @@ components:
           type: integer
           format: int32
           minimum: 0
+        sex:
+          $ref: '#/components/schemas/Sex'
     Extremes:
       type: object
       description: Maximum and minimum of a signal.
@@ -1130,6 +1208,86 @@ components:
           description: S_ed, MPa.
         s_ed_risk:
           $ref: '#/components/schemas/Risk'
+    Iso2631_5_2018Report:
+      type: object
+      description: |-
+        The report's `iso2631_5_2018` section.
+
+        `regime_note` is a top-level field (not inside `conventions`) because it qualifies the result itself: it
+        is the clause 4 statement a less severe record must carry, and null for a severe one.
+      required:
+      - edition
+      - regime
+      - sex
+      - peaks
+      - d_z_ms2
+      - d_zd_ms2
+      - s_d_mpa
+      - s_stat_mpa
+      - r
+      - r_risk
+      - p_injury
+      - r_by_year
+      - conventions
+      - constants_source
+      properties:
+        constants_source:
+          type: string
+          description: Where the constants come from (`Constants2018::source`).
+        conventions:
+          $ref: '#/components/schemas/Conventions2018'
+        d_z_ms2:
+          type: number
+          format: double
+          description: 'Clause 5.3: D_z = 1.07 (Σ A_z,i⁶)^(1/6) over t_m, m/s².'
+        d_zd_ms2:
+          type: number
+          format: double
+          description: 'Clause 5.3: D_zd = D_z (t_d/t_m)^(1/6), m/s².'
+        edition:
+          $ref: '#/components/schemas/Edition2018'
+        p_injury:
+          type: number
+          format: double
+          description: 'Annex C: P(R) = 1 − exp(−(R/α)^β), a probability in [0, 1].'
+        peaks:
+          type: integer
+          format: int64
+          description: Number of positive peaks A_z,i (half cycles counted by the peak rule).
+          minimum: 0
+        r:
+          type: number
+          format: double
+          description: 'Annex C: R at the end of the working life.'
+        r_by_year:
+          type: array
+          items:
+            $ref: '#/components/schemas/YearR2018'
+          description: R and P after each year of exposure.
+        r_risk:
+          $ref: '#/components/schemas/Risk2018'
+          description: Class of `p_injury` (see [`Risk2018`]).
+        regime:
+          $ref: '#/components/schemas/Regime'
+          description: ISO 2631-5:2018 clause 4 regime.
+        regime_note:
+          type:
+          - string
+          - 'null'
+          description: |-
+            For the less severe regime: the standard refers it to Annex A; clause 5 was applied as an
+            approximation. Null when severe.
+        s_d_mpa:
+          type: number
+          format: double
+          description: 'Annex C: S_d = m_z D_zd, MPa.'
+        s_stat_mpa:
+          type: number
+          format: double
+          description: 'Annex C: S_stat = m_z · 9.81, MPa.'
+        sex:
+          $ref: '#/components/schemas/Sex'
+          description: The Annex C reference subject.
     Labels:
       type: object
       description: Labels a client attaches to a recording.
@@ -1550,6 +1708,12 @@ components:
             items:
               $ref: '#/components/schemas/Warning'
       description: What the service stored.
+    Regime:
+      type: string
+      description: ISO 2631-5:2018 clause 4 regime. Serialises as `"severe"` / `"less_severe"`.
+      enum:
+      - severe
+      - less_severe
     Report:
       type: object
       required:
@@ -1572,6 +1736,12 @@ components:
         iso2631_5:
           oneOf:
           - $ref: '#/components/schemas/Iso2631_5Report'
+            description: 'ISO 2631-5:2004 (edition "2004"): never mixed with the 2018 section.'
+          - type: 'null'
+        iso2631_5_2018:
+          oneOf:
+          - $ref: '#/components/schemas/Iso2631_5_2018Report'
+            description: 'ISO 2631-5:2018 (edition "2018"): vertical axis, sex-specific risk and injury probability.'
           - type: 'null'
         software:
           type: string
@@ -1583,6 +1753,18 @@ components:
     Risk:
       type: string
       description: Probability class of an adverse health effect.
+      enum:
+      - low
+      - moderate
+      - high
+    Risk2018:
+      type: string
+      description: |-
+        The report's `r_risk`. Classified by the 2018 injury probability rather than by fixed R bounds: the 2018
+        R means a different risk for each sex (P = 10 % at R = 0.72 male, 0.52 female), and the probability is
+        the quantity Annex C actually gives. The 10 % and 50 % bounds are Annex C's own reference levels
+        (Table C.2); phonometry uses the same bands (and splits a fourth above 90 %). The Annex C worked example
+        (R = 1.22 male, P = 37 %) is moderate.
       enum:
       - low
       - moderate
@@ -1652,6 +1834,12 @@ components:
             type: string
             description: 'Unit of `values`: m/s² for accelerations, N for forces.'
       description: A model time series, min/max decimated.
+    Sex:
+      type: string
+      description: Reference subject of the ISO 2631-5:2018 Annex C risk model.
+      enum:
+      - male
+      - female
     SourceInfo:
       type: object
       description: Where the samples came from and what the parser decided.
@@ -1782,11 +1970,20 @@ components:
           - number
           - 'null'
           format: double
+          description: 'Years, above 0 and at most 120 [default: age_start_years + exposure_years].'
         body_mass_kg:
           type:
           - number
           - 'null'
           format: double
+          description: '20–300 kg [default: 75].'
+          maximum: 300
+          minimum: 20
+        sex:
+          oneOf:
+          - $ref: '#/components/schemas/Sex'
+            description: '`male` (default) or `female`: ISO 2631-5:2018 Annex C''s reference subject.'
+          - type: 'null'
       additionalProperties: false
     TimeKind:
       type: string
@@ -1860,6 +2057,37 @@ components:
           type: integer
           format: int32
           description: 'i: year of exposure, 1..=n.'
+          minimum: 0
+    YearR2018:
+      type: object
+      description: R accumulated up to one year of exposure.
+      required:
+      - year
+      - age
+      - s_u_mpa
+      - r
+      - p_injury
+      properties:
+        age:
+          type: number
+          format: double
+          description: The age at which this year's S_u,i is taken, years.
+        p_injury:
+          type: number
+          format: double
+          description: P(R) after years 1..=year, in [0, 1].
+        r:
+          type: number
+          format: double
+          description: R after years 1..=year.
+        s_u_mpa:
+          type: number
+          format: double
+          description: S_u,i = 6.75 − S_age · age, MPa.
+        year:
+          type: integer
+          format: int32
+          description: Year of exposure, 1..=n.
           minimum: 0
     ZonePosition:
       type: string

@@ -94,6 +94,7 @@ impl Application {
             Some(path) => crate::constants::load_2018(path).map_err(StartError::Constants)?,
             None => Default::default(),
         };
+        let constants_2018 = Arc::new(constants_2018);
         let store = Store::open(&config.data_dir).await?;
         let initial_key = store.create_initial_key().await?;
         if let Some(key) = &initial_key {
@@ -108,6 +109,7 @@ impl Application {
             config: config.clone(),
             jobs_notify: notify.clone(),
             metrics: crate::telemetry::metrics_handle(),
+            constants_2018: constants_2018.clone(),
         };
         let router = router(ctx, config.max_upload_bytes());
         let worker_ctx = WorkerContext {
@@ -117,7 +119,7 @@ impl Application {
             notify,
             shutdown: shutdown_rx,
             grace: config.shutdown_grace(),
-            constants_2018: Arc::new(constants_2018),
+            constants_2018,
         };
         let listener = TcpListener::bind(config.bind)
             .await

@@ -36,6 +36,8 @@ pub struct ApiContext {
     /// Wakes an idle worker when an assessment is queued.
     pub jobs_notify: Arc<Notify>,
     pub metrics: PrometheusHandle,
+    /// ISO 2631-5:2018's constants the workers use (the plots draw its probability levels).
+    pub constants_2018: Arc<spinedose_core::iso2631_5_2018::Constants2018>,
 }
 
 /// Cursor pagination envelope.

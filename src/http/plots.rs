@@ -12,12 +12,13 @@ use axum::response::{IntoResponse, Response};
 use plotters::prelude::*;
 use spinedose_core::irf::ENDURANCE_LIMIT_PERCENT;
 use spinedose_core::iso2631_5::risk::{R_HIGH, R_LOW};
+use spinedose_core::iso2631_5_2018::{Constants2018, r_at_probability};
 use spinedose_core::report::Report;
 
 /// A horizontal reference line: value, label, colour.
-struct Band {
+struct Band<'a> {
     y: f64,
-    label: &'static str,
+    label: &'a str,
     color: RGBColor,
 }
 
@@ -94,7 +95,8 @@ fn line_svg(
 }
 
 /// An SVG plot of a done assessment: `seat_acceleration`, `l5s1_force`, `seat_force`, `r_by_year`
-/// (with the ISO 2631-5 R bands 0.8 and 1.2), `irf_curve` (with the 30 % line).
+/// (ISO 2631-5:2004, with the R bands 0.8 and 1.2), `r_by_year_2018` (with the R of 10 / 50 / 90 % injury
+/// probability for the subject's sex), `irf_curve` (with the 30 % line).
 #[utoipa::path(
     get, path = "/api/v1/assessments/{id}/plots/{name}", tag = "assessments",
     params(("id" = String, Path), ("name" = String, Path, description = "Plot name with `.svg`, e.g. `r_by_year.svg`")),
@@ -118,7 +120,7 @@ pub async fn plot(
         "seat_acceleration" => Some(("seat_z", "Seat acceleration z", "m/s²")),
         "l5s1_force" => Some(("l5s1_force", "L5/S1 force", "N")),
         "seat_force" => Some(("seat_force", "Seat force", "N")),
-        "r_by_year" | "irf_curve" => None,
+        "r_by_year" | "r_by_year_2018" | "irf_curve" => None,
         _ => return Err(ApiError::NotFound(Missing::Plot)),
     };
     let svg = if let Some((signal, title, unit)) = series_plot {
@@ -161,6 +163,8 @@ pub async fn plot(
                 &points,
                 &bands,
             )
+        } else if name == "r_by_year_2018" {
+            r_by_year_2018_svg(&report, &ctx.constants_2018)?
         } else {
             let curve = report
                 .irf
@@ -193,6 +197,52 @@ pub async fn plot(
         HeaderValue::from_static("image/svg+xml"),
     );
     Ok(response)
+}
+
+/// ISO 2631-5:2018's R by year with the R of 10 / 50 / 90 % injury probability for the report's sex.
+fn r_by_year_2018_svg(
+    report: &Report,
+    constants: &Constants2018,
+) -> Result<Result<String, String>, ApiError> {
+    let section = report
+        .iso2631_5_2018
+        .as_ref()
+        .ok_or(ApiError::NotFound(Missing::Section("iso2631_5_2018")))?;
+    let points: Vec<(f64, f64)> = section
+        .r_by_year
+        .iter()
+        .map(|y| (f64::from(y.year), y.r))
+        .collect();
+    let levels = [
+        (0.1, "P = 10 %", RGBColor(0, 150, 0)),
+        (0.5, "P = 50 %", RGBColor(230, 160, 0)),
+        (0.9, "P = 90 %", RED),
+    ];
+    let labels: Vec<(f64, String, RGBColor)> = levels
+        .iter()
+        .filter_map(|&(p, label, color)| {
+            let r = r_at_probability(p, section.sex, constants)?;
+            Some((r, format!("{label} (R = {r:.2})"), color))
+        })
+        .collect();
+    let bands: Vec<Band> = labels
+        .iter()
+        .map(|(y, label, color)| Band {
+            y: *y,
+            label: label.as_str(),
+            color: *color,
+        })
+        .collect();
+    Ok(line_svg(
+        &format!(
+            "ISO 2631-5:2018 risk factor R by exposure year ({})",
+            section.sex
+        ),
+        "year",
+        "R",
+        &points,
+        &bands,
+    ))
 }
 
 /// The typed report of a done assessment.

@@ -166,7 +166,7 @@ impl Store {
         );
         let rows: Vec<Row> = sqlx::query_as(sqlx::AssertSqlSafe(sql))
             .bind(tenant)
-            .bind(&f.status)
+            .bind(f.status)
             .bind(&f.recording_id)
             .bind(&f.operator_id)
             .bind(&f.vehicle_id)

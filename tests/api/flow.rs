@@ -22,7 +22,7 @@ fn option_sets() -> [OptionSet; 2] {
         OptionSet {
             body: serde_json::json!({
                 "exposure": {"daily_exposure_h": 6, "days_per_year": 220, "age_start_years": 25, "exposure_years": 30},
-                "subject": {"age_years": 50, "body_mass_kg": 82},
+                "subject": {"age_years": 50, "body_mass_kg": 82, "sex": "female"},
                 "options": {"gravity_removal": "none", "integrator": "exact", "seat_contact": "compression-only",
                             "mass_scaling": "masses-only", "limits": "de"}
             }),
@@ -39,6 +39,8 @@ fn option_sets() -> [OptionSet; 2] {
                 "50",
                 "--body-mass-kg",
                 "82",
+                "--sex",
+                "female",
                 "--gravity-removal",
                 "none",
                 "--integrator",
@@ -130,12 +132,15 @@ async fn upload_assess_poll_report_equals_the_cli_for_every_option() {
     assert_eq!(report["spine"]["integrator"], "exact");
     assert_eq!(report["spine"]["mass_scaling"], "masses-only");
     assert_eq!(report["iso2631_1"]["profile"], "de");
+    assert_eq!(report["iso2631_5_2018"]["edition"], "2018");
+    assert_eq!(report["iso2631_5"]["edition"], "2004");
     assert_eq!(report["iso2631_1"]["thresholds"]["a8_limit_ms2"]["z"], 0.8);
     let aid = last["items"][0]["id"].as_str().unwrap().to_owned();
 
     // Plots from the report sections exist for a 1 kHz recording.
     for name in [
         "r_by_year",
+        "r_by_year_2018",
         "irf_curve",
         "l5s1_force",
         "seat_force",
@@ -156,6 +161,18 @@ async fn upload_assess_poll_report_equals_the_cli_for_every_option() {
         .await
         .unwrap();
     assert!(r_plot.text().await.unwrap().contains("R = 1.2"));
+    let r_plot = app
+        .get(&format!(
+            "/api/v1/assessments/{aid}/plots/r_by_year_2018.svg"
+        ))
+        .send()
+        .await
+        .unwrap();
+    let svg = r_plot.text().await.unwrap();
+    assert!(
+        svg.contains("P = 50 %") && svg.contains("R = 1.42"),
+        "male 50 % at R 1.42"
+    );
     app.stop().await;
 }
 
