@@ -1,4 +1,5 @@
-// New assessment: pick or drop a file, set options, upload with progress, then follow the job.
+// New assessment: pick or drop a file, set labels, exposure, subject and (Advanced) computation options,
+// upload with progress, then follow the job.
 
 import { createAssessment, uploadRecording } from "./api.js";
 import { $, showProblem } from "./dom.js";
@@ -66,8 +67,13 @@ function readForm(form) {
     age_years: numberField(form, "age_years"),
     body_mass_kg: numberField(form, "body_mass_kg"),
   });
-  return { upload, exposure, subject };
+  // Advanced: an empty choice ("default (…)") is left out, so the server's default applies.
+  const options = withoutUndefined(Object.fromEntries(OPTION_FIELDS.map((name) => [name, textField(form, name)])));
+  return { upload, exposure, subject, options };
 }
+
+/** The Advanced selects, named as the body's `options` fields. */
+export const OPTION_FIELDS = ["gravity_removal", "integrator", "seat_contact", "mass_scaling", "limits"];
 
 export function setupNewAssessment({ onDone, onUnauthorized }) {
   const form = $("#upload-form");
@@ -174,6 +180,7 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
         recording_id: recordingId,
         exposure: parts.exposure,
         subject: parts.subject,
+        ...(Object.keys(parts.options).length ? { options: parts.options } : {}),
       });
       const id = queued.id ?? queued.assessment_id;
       stage = "The assessment's progress could not be read.";
@@ -201,7 +208,12 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
       // A refused exposure or subject value names its field (`subject.body_mass_kg`): point at it.
       const field = String(err.problem?.field ?? "").split(".").pop();
       const input = field && err.problem?.line === undefined ? form.elements[field] : null;
-      if (input instanceof HTMLElement) input.setAttribute("aria-invalid", "true");
+      if (input instanceof HTMLElement) {
+        input.setAttribute("aria-invalid", "true");
+        // A refused option (`options.integrator`) sits in the Advanced part: open it so the field shows.
+        const details = input.closest("details");
+        if (details) details.open = true;
+      }
       problemBox.focus();
     } finally {
       start.disabled = false;

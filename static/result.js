@@ -27,6 +27,13 @@ export function reportOf(assessment) {
   return null;
 }
 
+/** The threshold profile the classes were judged by, in a few words. */
+function limitsName(iso1) {
+  if (iso1.profile === "de") return "German limits (de)";
+  if (iso1.profile === "eu" || !iso1.profile) return "EU 2002/44/EC";
+  return `${iso1.profile} limits`;
+}
+
 /** The headline figures: what a card shows, where it comes from in the report, and its class. */
 export function headline(report) {
   const iso1 = report.iso2631_1;
@@ -56,7 +63,7 @@ export function headline(report) {
       value: iso1?.a8_ms2,
       unit: "m/s²",
       class: iso1?.eu_2002_44?.a8 ?? null,
-      note: iso1 ? `dominant axis ${iso1.a8_axis}; EU 2002/44/EC` : "",
+      note: iso1 ? `dominant axis ${iso1.a8_axis}; ${limitsName(iso1)}` : "",
     },
     {
       key: "vdv",
@@ -64,7 +71,7 @@ export function headline(report) {
       value: iso1?.vdv_daily_ms175,
       unit: "m/s¹·⁷⁵",
       class: iso1?.eu_2002_44?.vdv ?? null,
-      note: iso1 ? `dominant axis ${iso1.vdv_axis}; EU 2002/44/EC` : "",
+      note: iso1 ? `dominant axis ${iso1.vdv_axis}; ${limitsName(iso1)}` : "",
     },
     {
       key: "l5s1_max",
@@ -175,7 +182,6 @@ function renderInputs(report) {
     ...fact("Samples", int(input.samples)),
     ...fact("Duration", `${num(input.duration_s)} s`),
     ...fact("Offsets removed", offsets ? `x ${num(offsets.x)}, y ${num(offsets.y)}, z ${num(offsets.z)} m/s²` : "—"),
-    ...fact("Gravity removal", `${text(input.gravity_removal)}${input.gravity_detected ? ` (gravity found on ${input.gravity_detected})` : ""}`),
     ...fact("Daily exposure", `${num(exposure.daily_exposure_h)} h`),
     ...fact("Days per year", num(exposure.days_per_year)),
     ...fact("Age at start", `${num(exposure.age_start_years)} years`),
@@ -184,8 +190,49 @@ function renderInputs(report) {
     ...fact("Body mass", `${num(exposure.body_mass_kg)} kg`),
     ...(report.software ? fact("Software", text(report.software)) : []),
     ...(spine
-      ? fact("Spine model", `${text(spine.model)}; ${text(spine.integrator)}, step ${num(spine.step_s)} s; natural frequencies ${(spine.natural_frequencies_hz || []).map((f) => num(f)).join(", ")} Hz`)
+      ? fact("Spine model", `${text(spine.model)}; ${text(spine.integrator)}, step ${num(spine.step_s)} s; ${text(spine.contact)} seat contact, ${text(spine.mass_scaling)} mass scaling; natural frequencies ${(spine.natural_frequencies_hz || []).map((f) => num(f)).join(", ")} Hz`)
       : []),
+  );
+}
+
+// The body's `options`, as the assessment view's `request.options` echoes them (every default filled in),
+// with the server's defaults to mark them.
+export const OPTIONS = [
+  { name: "gravity_removal", label: "Gravity removal", default: "mean" },
+  { name: "integrator", label: "Spine model integrator", default: "rk4" },
+  { name: "seat_contact", label: "Seat contact", default: "linear" },
+  { name: "mass_scaling", label: "Mass scaling", default: "proportional" },
+  { name: "limits", label: "Exposure limits", default: "eu" },
+];
+
+/** What the report adds to an option: what was actually done where it can differ from what was asked. */
+function optionNote(name, value, report) {
+  const input = report.input || {};
+  const spine = report.spine;
+  if (name === "gravity_removal" && input.gravity_detected) return `gravity found on ${input.gravity_detected}`;
+  if (name === "integrator" && spine?.integrator && spine.integrator !== value) {
+    return `the spine model used ${spine.integrator}${spine.contact === "compression-only" ? ", as compression-only contact always does" : ""}`;
+  }
+  if (name === "limits" && report.iso2631_1?.thresholds?.source) return report.iso2631_1.thresholds.source;
+  return null;
+}
+
+function renderOptions(assessment, report) {
+  const options = assessment.request?.options || {};
+  $("#options-used").replaceChildren(
+    ...OPTIONS.flatMap(({ name, label, default: fallback }) => {
+      const value = options[name];
+      if (value === undefined || value === null) return fact(label, "—");
+      const note = optionNote(name, value, report);
+      const dd = h(
+        "dd",
+        { dataset: { option: name, value: String(value) } },
+        h("code", {}, String(value)),
+        value === fallback ? " (default)" : null,
+        note ? ` — ${note}` : null,
+      );
+      return [h("dt", {}, label), dd];
+    }),
   );
 }
 
@@ -307,6 +354,7 @@ export async function showResult(id, { onUnauthorized }) {
   $("#cards").replaceChildren(...headline(report).map(card));
   renderTables(report);
   renderInputs(report);
+  renderOptions(assessment, report);
   if (rawUrl) URL.revokeObjectURL(rawUrl);
   rawUrl = URL.createObjectURL(new Blob([JSON.stringify(assessment, null, 2)], { type: "application/json" }));
   const raw = $("#raw-json");
