@@ -26,6 +26,8 @@ export function showProblem(container, explained) {
   }
   container.append(h("p", { class: "problem-title" }, explained.title));
   for (const line of explained.lines) container.append(h("p", {}, line));
+  // The service's stable reason code: what to quote to an administrator, or look up in the API docs.
+  if (explained.code) container.append(h("p", { class: "problem-code" }, "Reason code: ", h("code", {}, explained.code)));
   container.hidden = false;
 }
 

@@ -61,7 +61,7 @@ export function progressFraction(progress) {
 }
 
 // Titles for the service's problem types (`/problems/<kind>`): the HTTP reason phrase it sends as
-// `title` ("Unprocessable Entity") says little to a person.
+// `title` ("Unprocessable Entity") says little to a person. The fallback when a problem has no known `code`.
 const PROBLEM_TITLES = {
   "invalid-recording": "The recording could not be read",
   validation: "Some values were not accepted",
@@ -72,6 +72,56 @@ const PROBLEM_TITLES = {
   conflict: "That cannot be done now",
   internal: "The server failed",
   "assessment-failed": "The assessment failed",
+  "attempts-exhausted": "The assessment kept failing",
+};
+
+const EVEN_TIMES = "The time column must rise by the same step on every row.";
+
+// The service's stable problem codes (`code`): a title in words and, where the reader can act on it, a
+// sentence saying how. The server's `detail` (shown first) says what exactly was wrong.
+const PROBLEM_CODES = {
+  // The request
+  unauthorized: { title: "The API key was not accepted", hint: "Sign in again with a valid key. Keys are created with `spinedose keys create`." },
+  invalid_query: { title: "A decoding option was not accepted", hint: "Check the units and the sample rate under Recording." },
+  malformed_body: { title: "The request was not understood" },
+  invalid_body: { title: "Some values were not accepted" },
+  invalid_input: { title: "A value is out of range", hint: "Correct the marked field and try again." },
+  payload_too_large: { title: "The file is too large for the server", hint: "Split the recording, or ask the administrator to raise the upload limit." },
+  unsupported_media_type: { title: "This kind of file is not supported", hint: "Upload CSV, JSON or raw f32 binary." },
+  idempotency_key_reused: { title: "This upload clashes with an earlier one" },
+  queue_full: { title: "The server is busy", hint: "Too many requests at once: wait a moment and try again." },
+  // Rows that do not exist (for this key's tenant)
+  unknown_recording: { title: "The recording was not found", hint: "It may have been deleted: upload it again." },
+  unknown_assessment: { title: "The assessment was not found", hint: "It may have been deleted, or belong to another tenant." },
+  unknown_plot: { title: "The plot was not found" },
+  section_unavailable: { title: "Not computed for this recording" },
+  recording_in_use: { title: "The recording is still in use", hint: "Assessments refer to it." },
+  assessment_not_done: { title: "The assessment is not finished yet", hint: "Wait until it is done." },
+  // A recording that does not decode
+  upload_interrupted: { title: "The upload was interrupted", hint: "The connection dropped before the whole file arrived: try again." },
+  empty: { title: "The recording is empty", hint: "The file holds no samples." },
+  truncated_row: { title: "A row of the recording is incomplete", hint: "Every row needs a value in each column; the file may have been cut short." },
+  non_numeric_cell: { title: "A value in the recording is not a number", hint: "Each cell must be a plain number such as 0.25 (with a decimal point, without units)." },
+  non_finite: { title: "The recording holds an infinite or undefined value", hint: "Remove or repair the samples that are NaN or infinite." },
+  bad_timestamp: { title: "A time in the recording could not be read" },
+  duplicate_timestamp: { title: "A time in the recording repeats", hint: EVEN_TIMES },
+  non_monotonic_time: { title: "The recording’s times go backwards", hint: EVEN_TIMES },
+  timestamp_gap: { title: "The recording has a gap", hint: "Samples must be evenly spaced: split the recording at the gap." },
+  timestamp_jitter: { title: "The recording’s times are unevenly spaced", hint: EVEN_TIMES },
+  sample_rate_required: { title: "The sample rate is needed", hint: "This file has no time column: enter the sample rate under Recording." },
+  sample_rate_mismatch: { title: "The sample rate does not match the file", hint: "Leave the sample rate empty to take it from the file’s time column." },
+  invalid_sample_rate: { title: "The sample rate is not valid", hint: "Enter a positive number of samples per second." },
+  missing_columns: { title: "The recording lacks columns", hint: "The file needs three acceleration columns (x, y, z), optionally after a time column." },
+  unknown_units: { title: "The units are not known", hint: "Choose the units under Recording." },
+  invalid_json: { title: "The JSON recording could not be read" },
+  partial_sample: { title: "The binary recording ends in the middle of a sample", hint: "A raw binary file holds x, y and z as f32 per sample: its size is a multiple of 12 bytes." },
+  line_too_long: { title: "A line of the recording is too long" },
+  unknown_format: { title: "The file’s format was not recognised", hint: "Upload CSV, JSON or raw f32 binary." },
+  // A failed assessment
+  invalid_stored_request: { title: "The assessment failed", hint: "Its stored request is no longer valid: start a new assessment of the recording." },
+  computation_panicked: { title: "The computation failed", hint: "This is a defect in the server, not caused by your file: tell the administrator, with the reason code." },
+  attempts_exhausted: { title: "The assessment kept failing", hint: "The server tried several times and gave up. Try again; if it keeps failing, tell the administrator." },
+  internal: { title: "The server failed", hint: "This is not caused by your file. Try again; if it keeps failing, tell the administrator." },
 };
 
 function problemKind(problem) {
@@ -85,15 +135,24 @@ export function sentence(text) {
   return text.charAt(0).toUpperCase() + text.slice(1);
 }
 
-/** Human words for what went wrong, from an ApiError (or any Error). Returns `{title, lines[]}`. */
+/**
+ * Human words for what went wrong, from an ApiError (or any Error). Returns `{title, lines[], code}`:
+ * keyed on the problem's `code` where the service sent a known one, else on its `type`, then its HTTP
+ * status; `code` is the service's code (or null) for the reader to quote.
+ */
 export function explainProblem(error) {
   const problem = error && error.problem ? error.problem : { title: error ? String(error.message || error) : "Unknown error" };
   const status = error && typeof error.status === "number" ? error.status : problem.status;
   const lines = [];
+  const code = typeof problem.code === "string" && problem.code !== "" ? problem.code : null;
+  const known = code ? PROBLEM_CODES[code] : undefined;
   const kind = problemKind(problem);
   let title = (kind && PROBLEM_TITLES[kind]) || problem.title || "Something went wrong";
   if (!PROBLEM_TITLES[kind] && status === 422 && problem.line !== undefined) title = PROBLEM_TITLES["invalid-recording"];
-  if (status === 401) {
+  if (known) {
+    title = known.title;
+    if (known.hint) lines.push(known.hint);
+  } else if (status === 401) {
     title = "The API key was not accepted";
     lines.push("Sign in again with a valid key. Keys are created with `spinedose keys create`.");
   } else if (status === 403) {
@@ -111,7 +170,6 @@ export function explainProblem(error) {
     if (!problem.title && !kind) title = "The server failed";
     lines.push("This is not caused by your file. Try again; if it keeps failing, tell the administrator.");
   }
-  if (problem.detail) lines.unshift(sentence(String(problem.detail)));
   const where = [];
   if (problem.line !== undefined && problem.line !== null) where.push(`line ${problem.line}`);
   if (problem.column !== undefined && problem.column !== null) where.push(`column ${problem.column}`);
@@ -119,11 +177,15 @@ export function explainProblem(error) {
   const inFile = problem.line !== undefined && problem.line !== null;
   // The service's detail often names the place already ("line 3, column 3 (ay_m_s2): …"): say it once.
   const alreadySaid = inFile && String(problem.detail || "").includes(`line ${problem.line}`);
-  if (where.length && !alreadySaid) lines.push(inFile ? `In the file at ${where.join(", ")}.` : `About the ${where.join(", ")}.`);
+  // What was wrong (detail), where (line, column, field), then what to do (the hint above).
+  const first = [];
+  if (problem.detail) first.push(sentence(String(problem.detail)));
+  if (where.length && !alreadySaid) first.push(inFile ? `In the file at ${where.join(", ")}.` : `About the ${where.join(", ")}.`);
+  lines.unshift(...first);
   if (Array.isArray(problem.errors)) {
     for (const item of problem.errors.slice(0, 5)) {
       lines.push(typeof item === "string" ? item : [item.field || item.pointer, item.detail || item.message].filter(Boolean).join(": "));
     }
   }
-  return { title, lines: lines.filter(Boolean) };
+  return { title, lines: lines.filter(Boolean), code };
 }

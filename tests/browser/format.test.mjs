@@ -76,5 +76,41 @@ test("a location the detail already names is not repeated", () => {
     status: 422,
     problem: { type: "/problems/invalid-recording", title: "Unprocessable Entity", detail: "line 3, column 3 (ay_m_s2): not a number: \"abc\"", line: 3, column: 3, field: "ay_m_s2" },
   });
-  assert.deepEqual(explained, { title: "The recording could not be read", lines: ["Line 3, column 3 (ay_m_s2): not a number: \"abc\""] });
+  assert.deepEqual(explained, { title: "The recording could not be read", lines: ["Line 3, column 3 (ay_m_s2): not a number: \"abc\""], code: null });
+});
+
+test("a problem's code picks the words, before its type, and is handed on to quote", () => {
+  const cell = explainProblem({
+    status: 422,
+    problem: { type: "/problems/invalid-recording", code: "non_numeric_cell", title: "Unprocessable Entity", status: 422, detail: "not a number: \"abc\"", line: 3, column: 3, field: "ay_m_s2" },
+  });
+  assert.deepEqual(cell, {
+    title: "A value in the recording is not a number",
+    lines: [
+      "Not a number: \"abc\"",
+      "In the file at line 3, column 3, field “ay_m_s2”.",
+      "Each cell must be a plain number such as 0.25 (with a decimal point, without units).",
+    ],
+    code: "non_numeric_cell",
+  });
+  const truncated = explainProblem({ status: 422, problem: { type: "/problems/invalid-recording", code: "truncated_row", detail: "line 7: 3 of 4 columns", line: 7 } });
+  assert.equal(truncated.title, "A row of the recording is incomplete");
+  assert.deepEqual(truncated.lines, ["Line 7: 3 of 4 columns", "Every row needs a value in each column; the file may have been cut short."]);
+  const range = explainProblem({ status: 422, problem: { type: "/problems/validation", code: "invalid_input", detail: "body mass must be positive", field: "subject.body_mass_kg" } });
+  assert.equal(range.title, "A value is out of range");
+  assert.deepEqual(range.lines, ["Body mass must be positive", "About the field “subject.body_mass_kg”.", "Correct the marked field and try again."]);
+  const body = explainProblem({ status: 422, problem: { type: "/problems/validation", code: "invalid_body", detail: "unknown variant `fast`", field: "options.integrator" } });
+  assert.equal(body.title, "Some values were not accepted");
+  assert.equal(body.code, "invalid_body");
+  const gone = explainProblem({ status: 404, problem: { type: "/problems/not-found", code: "unknown_recording", title: "Not Found", detail: "no recording with this id" } });
+  assert.deepEqual(gone, { title: "The recording was not found", lines: ["No recording with this id", "It may have been deleted: upload it again."], code: "unknown_recording" });
+  const big = explainProblem({ status: 413, problem: { type: "/problems/payload-too-large", code: "payload_too_large", title: "Payload Too Large", detail: "" } });
+  assert.deepEqual(big, { title: "The file is too large for the server", lines: ["Split the recording, or ask the administrator to raise the upload limit."], code: "payload_too_large" });
+});
+
+test("an unknown code falls back to the type's words, and shows the code all the same", () => {
+  const explained = explainProblem({ status: 422, problem: { type: "/problems/invalid-recording", code: "some_new_reason", title: "Unprocessable Entity", detail: "odd file" } });
+  assert.deepEqual(explained, { title: "The recording could not be read", lines: ["Odd file"], code: "some_new_reason" });
+  const busy = explainProblem({ status: 503, problem: { type: "/problems/queue-full", code: "not_yet_known", title: "Service Unavailable", detail: "" } });
+  assert.equal(busy.title, "The server is busy");
 });
