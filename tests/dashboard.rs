@@ -1,12 +1,14 @@
 //! The dashboard in a real browser: starts the real `spinedose serve` on port 0 with a fresh data
 //! directory, then runs `tests/browser/dashboard.mjs` (Debian's headless Chromium driven by
 //! playwright-core), which signs in, uploads the example recording, waits for the result and checks
-//! the cards, tables and plots against the API's own report. Screenshots land in `tests/artifacts/`.
+//! the cards, tables and plots against the API's own report, submits a second assessment with non-default
+//! options, and runs axe-core (WCAG 2 A/AA) on every view it visits, failing on any violation. Screenshots
+//! land in `tests/artifacts/`.
 //!
 //! A second test runs the page's formatting helpers under `node --test`.
 //!
-//! Needs `/usr/bin/chromium` (or `$CHROMIUM`) and `tests/browser/node_modules`; `scripts/install-test-deps.sh`
-//! installs both.
+//! Needs `/usr/bin/chromium` (or `$CHROMIUM`) and `tests/browser/node_modules` (playwright-core, axe-core);
+//! `scripts/install-test-deps.sh` installs them.
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -113,12 +115,14 @@ fn require_browser_tools() -> PathBuf {
          (apt-get install chromium), or set CHROMIUM to a Chromium binary.",
         chromium.display()
     );
-    let module = repo().join("tests/browser/node_modules/playwright-core");
-    assert!(
-        module.exists(),
-        "{} is missing: run `bash scripts/install-test-deps.sh` (npm ci --prefix tests/browser).",
-        module.display()
-    );
+    for module in ["playwright-core", "axe-core"] {
+        let module = repo().join("tests/browser/node_modules").join(module);
+        assert!(
+            module.exists(),
+            "{} is missing: run `bash scripts/install-test-deps.sh` (npm ci --prefix tests/browser).",
+            module.display()
+        );
+    }
     let node = Command::new("node").arg("--version").output();
     assert!(
         node.as_ref().is_ok_and(|out| out.status.success()),
