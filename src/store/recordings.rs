@@ -1,5 +1,6 @@
 use super::{Store, StoreError, now_rfc3339};
 use crate::ids::RecordingId;
+use futures_util::TryStreamExt;
 use spinedose_core::ingest::SourceInfo;
 use spinedose_core::{Axis, Recording, SampleRate, Warning, Xyz};
 
@@ -336,13 +337,13 @@ impl Store {
             Vec::with_capacity(n),
             Vec::with_capacity(n),
         );
-        let chunks: Vec<Vec<u8>> = sqlx::query_scalar(
+        // One chunk at a time: holding every blob and the arrays at once would double the peak memory.
+        let mut chunks = sqlx::query_scalar::<_, Vec<u8>>(
             "SELECT data FROM recording_chunks WHERE recording_id = $1 ORDER BY idx",
         )
         .bind(id)
-        .fetch_all(self.pool())
-        .await?;
-        for blob in chunks {
+        .fetch(self.pool());
+        while let Some(blob) = chunks.try_next().await? {
             for triple in blob.chunks_exact(12) {
                 let f = |i: usize| {
                     f32::from_le_bytes([triple[i], triple[i + 1], triple[i + 2], triple[i + 3]])
