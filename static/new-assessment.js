@@ -66,6 +66,7 @@ function readForm(form) {
   const subject = withoutUndefined({
     age_years: numberField(form, "age_years"),
     body_mass_kg: numberField(form, "body_mass_kg"),
+    sex: textField(form, "sex"),
   });
   // Advanced: an empty choice ("default (…)") is left out, so the server's default applies.
   const options = withoutUndefined(Object.fromEntries(OPTION_FIELDS.map((name) => [name, textField(form, name)])));

@@ -10,7 +10,8 @@ export const PLOTS = [
   { name: "seat_acceleration", caption: "Seat acceleration" },
   { name: "l5s1_force", caption: "L5/S1 compressive force (spine model)" },
   { name: "seat_force", caption: "Seat contact force (spine model)" },
-  { name: "r_by_year", caption: "Risk factor R by year of exposure (ISO 2631-5)" },
+  { name: "r_by_year", caption: "Risk factor R by year of exposure (ISO 2631-5:2004)" },
+  { name: "r_by_year_2018", caption: "Risk factor R by year of exposure, with injury probability levels (ISO 2631-5:2018)" },
   { name: "irf_curve", caption: "Injury risk factor (Ayari)" },
 ];
 
@@ -38,8 +39,10 @@ function limitsName(iso1) {
 export function headline(report) {
   const iso1 = report.iso2631_1;
   const iso5 = report.iso2631_5;
+  const iso18 = report.iso2631_5_2018;
   const spine = report.spine;
   const irf = report.irf;
+  const sex = iso18 ? `reference ${iso18.sex}` : "";
   return [
     {
       key: "s_ed",
@@ -51,11 +54,35 @@ export function headline(report) {
     },
     {
       key: "r",
-      title: "Risk factor R",
+      title: "Risk factor R (2004)",
       value: iso5?.r,
       unit: "",
       class: iso5 ? iso5.r_risk : null,
-      note: "at the end of the exposure years",
+      note: "ISO 2631-5:2004, at the end of the exposure years",
+    },
+    {
+      key: "s_d_2018",
+      title: ["Daily compressive stress ", h("i", {}, "S"), h("sub", {}, "d"), " (2018)"],
+      value: iso18?.s_d_mpa,
+      unit: "MPa",
+      class: undefined,
+      note: iso18 ? `ISO 2631-5:2018 Annex C, ${sex}; ${iso18.regime === "severe" ? "severe regime" : "less severe regime (clause 5 as an approximation)"}` : "ISO 2631-5:2018",
+    },
+    {
+      key: "r_2018",
+      title: "Risk factor R (2018)",
+      value: iso18?.r,
+      unit: "",
+      class: iso18 ? iso18.r_risk : null,
+      note: iso18 ? `ISO 2631-5:2018, ${sex}, at the end of the exposure years` : "ISO 2631-5:2018",
+    },
+    {
+      key: "p_2018",
+      title: "Injury probability P (2018)",
+      value: iso18 ? iso18.p_injury * 100 : undefined,
+      unit: "%",
+      class: iso18 ? iso18.r_risk : null,
+      note: iso18 ? `ISO 2631-5:2018 Annex C Weibull, ${sex}` : "ISO 2631-5:2018",
     },
     {
       key: "a8",

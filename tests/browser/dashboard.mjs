@@ -114,12 +114,15 @@ async function api(pathname) {
 const CARDS = {
   s_ed: { value: (r) => r.iso2631_5?.s_ed_mpa, class: (r) => r.iso2631_5?.s_ed_risk },
   r: { value: (r) => r.iso2631_5?.r, class: (r) => r.iso2631_5?.r_risk },
+  s_d_2018: { value: (r) => r.iso2631_5_2018?.s_d_mpa },
+  r_2018: { value: (r) => r.iso2631_5_2018?.r, class: (r) => r.iso2631_5_2018?.r_risk },
+  p_2018: { value: (r) => (r.iso2631_5_2018 ? r.iso2631_5_2018.p_injury * 100 : undefined), class: (r) => r.iso2631_5_2018?.r_risk },
   a8: { value: (r) => r.iso2631_1?.a8_ms2, class: (r) => r.iso2631_1?.eu_2002_44?.a8 },
   vdv: { value: (r) => r.iso2631_1?.vdv_daily_ms175, class: (r) => r.iso2631_1?.eu_2002_44?.vdv },
   l5s1_max: { value: (r) => r.spine?.l5s1_force_n?.max },
   irf_max: { value: (r) => r.irf?.model?.max_percent },
 };
-const PLOTS = ["seat_acceleration", "l5s1_force", "seat_force", "r_by_year", "irf_curve"];
+const PLOTS = ["seat_acceleration", "l5s1_force", "seat_force", "r_by_year", "r_by_year_2018", "irf_curve"];
 // The body's `options` and the server's defaults (the API's `request.options` fills each one in).
 const DEFAULT_OPTIONS = { gravity_removal: "mean", integrator: "rk4", seat_contact: "linear", mass_scaling: "proportional", limits: "eu" };
 // The Advanced choices of the second assessment: every one but gravity removal off its default.
