@@ -196,7 +196,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         decoded.recording,
         decoded.source.warnings,
         &options,
-        csv.as_mut().map(|s| s as &mut dyn SeriesSink),
+        csv.as_mut().map(|s| s as &mut (dyn SeriesSink + Send)),
         &mut |_| {},
     );
     if let (Some(path), Some(csv)) = (&args.series, csv) {

@@ -25,7 +25,7 @@ pub fn assess(
     recording: Recording,
     source_warnings: Vec<Warning>,
     options: &AssessmentOptions,
-    series: Option<&mut dyn SeriesSink>,
+    series: Option<&mut (dyn SeriesSink + Send)>,
     progress: &mut dyn FnMut(f64),
 ) -> Report {
     assessment::assess(recording, source_warnings, options, series, progress)

@@ -16,7 +16,7 @@ use crate::exposure::{Exposure, Subject};
 use crate::irf::{self, IrfParams};
 use crate::iso2631_1::{self, LimitProfile};
 use crate::iso2631_5;
-use crate::iso2631_5_2018::{self, Constants2018};
+use crate::iso2631_5_2018::{self, Constants2018, Regime};
 use crate::options::Limits;
 use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report};
@@ -65,7 +65,7 @@ pub fn assess(
     recording: Recording,
     source_warnings: Vec<Warning>,
     options: &AssessmentOptions,
-    mut series: Option<&mut dyn SeriesSink>,
+    series: Option<&mut (dyn SeriesSink + Send)>,
     progress: &mut dyn FnMut(f64),
 ) -> Report {
     let mut warnings = source_warnings;
@@ -75,56 +75,44 @@ pub fn assess(
     let rec = conditioned.recording;
     progress(0.05);
 
-    let iso2631_1 = match evaluate_iso2631_1(&rec, options, &mut warnings) {
-        Ok(section) => Some(section),
-        Err(e) => {
-            warnings.push(Warning::new(
-                "iso2631_1_omitted",
-                format!("ISO 2631-1 not evaluated: {e}"),
-            ));
-            None
-        }
-    };
-    progress(0.25);
+    // The stages only read the conditioned record: they run concurrently on rayon's pool (sized to the
+    // machine and shared by every assessment in the process, so several jobs never oversubscribe the
+    // cores). Each keeps its own warnings, appended below in the serial order, so the report is the same
+    // whatever the scheduling.
+    let ((iso2631_1, w1), ((iso2631_5, w5), ((spine_run, w_spine), (iso2631_5_2018, w18)))) =
+        rayon::join(
+            || stage_iso2631_1(&rec, options),
+            || {
+                rayon::join(
+                    || stage_iso2631_5(&rec, options),
+                    || {
+                        rayon::join(
+                            || stage_spine(&rec, options, series),
+                            || stage_iso2631_5_2018(&rec, options),
+                        )
+                    },
+                )
+            },
+        );
+    let (spine_report, route) = spine_run;
+    let iso2631_5_2018 = iso2631_5_2018
+        .map(|section| with_seat_contact(section, spine_report.as_ref(), &options.constants_2018));
+    warnings.extend(w1);
+    warnings.extend(w5);
+    warnings.extend(w_spine);
+    if spine_report.is_none() && iso2631_5_2018.is_some() {
+        warnings.push(Warning::new(
+            "iso2631_5_2018_contact_unknown",
+            "ISO 2631-5:2018 regime judged by the seat peaks alone: the spine model did not run, so loss of seat contact is unknown",
+        ));
+    }
+    warnings.extend(w18);
+    progress(0.9);
 
-    let iso2631_5 = evaluate_iso2631_5(&rec, options, &mut warnings);
-    progress(0.45);
-
-    // The IRF's model route needs every L5/S1 force sample: accumulated on the fly, as the series holds
-    // it (f32), so an 8-hour record never holds 800 MB of model output and the report is the same with or
-    // without a series sink.
     let peak_seat_z_ms2 = rec
         .axis(Axis::Z)
         .iter()
         .fold(0.0_f64, |m, &v| m.max(f64::from(v).abs()));
-    let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
-    let simulated = spine::simulate_into(
-        rec.axis(Axis::Z),
-        rec.rate(),
-        options.subject.body_mass(),
-        &options.spine,
-        |row| {
-            route.push(f64::from(row[6]));
-            if let Some(sink) = series.as_deref_mut() {
-                sink.push(row);
-            }
-        },
-    );
-    let spine_report = match simulated {
-        Ok(summary) => Some(summary),
-        Err(e) => {
-            warnings.push(Warning::new(
-                "spine_omitted",
-                format!("spine model not run: {e}"),
-            ));
-            None
-        }
-    };
-    progress(0.85);
-
-    let iso2631_5_2018 =
-        evaluate_iso2631_5_2018(&rec, options, spine_report.as_ref(), &mut warnings);
-    progress(0.9);
     // Without a model run the IRF keeps its seat route only.
     let model_route = spine_report
         .as_ref()
@@ -221,32 +209,84 @@ fn evaluate_iso2631_5(
     }
 }
 
-/// ISO 2631-5:2018 at the recording's own rate (its filter needs no resampling); the clause 4 regime takes
-/// the spine model's seat contact, or "kept" when the model did not run (with a warning).
-fn evaluate_iso2631_5_2018(
+/// ISO 2631-1, or `null` with a warning saying why.
+fn stage_iso2631_1(
     rec: &Recording,
     options: &AssessmentOptions,
-    spine: Option<&spine::SpineReport>,
-    warnings: &mut Vec<Warning>,
-) -> Option<iso2631_5_2018::Iso2631_5_2018Report> {
-    let contact_lost = match spine {
-        Some(s) => s.negative_seat_force,
-        None => {
-            if rec.rate().hz() >= iso2631_5_2018::MIN_RATE_HZ {
-                warnings.push(Warning::new(
-                    "iso2631_5_2018_contact_unknown",
-                    "ISO 2631-5:2018 regime judged by the seat peaks alone: the spine model did not run, so loss of seat contact is unknown",
-                ));
-            }
-            false
+) -> (Option<iso2631_1::Iso2631_1Report>, Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let section = match evaluate_iso2631_1(rec, options, &mut warnings) {
+        Ok(section) => Some(section),
+        Err(e) => {
+            warnings.push(Warning::new(
+                "iso2631_1_omitted",
+                format!("ISO 2631-1 not evaluated: {e}"),
+            ));
+            None
         }
     };
-    match iso2631_5_2018::evaluate(
+    (section, warnings)
+}
+
+fn stage_iso2631_5(
+    rec: &Recording,
+    options: &AssessmentOptions,
+) -> (Option<iso2631_5::Iso2631_5Report>, Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let section = evaluate_iso2631_5(rec, options, &mut warnings);
+    (section, warnings)
+}
+
+/// The spine model, feeding the IRF's model route and the series sink with every output row.
+///
+/// The route needs every L5/S1 force sample: accumulated on the fly, as the series holds it (f32), so an
+/// 8-hour record never holds 800 MB of model output and the report is the same with or without a sink.
+fn stage_spine(
+    rec: &Recording,
+    options: &AssessmentOptions,
+    mut series: Option<&mut (dyn SeriesSink + Send)>,
+) -> ((Option<spine::SpineReport>, irf::ModelRoute), Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
+    let simulated = spine::simulate_into(
+        rec.axis(Axis::Z),
+        rec.rate(),
+        options.subject.body_mass(),
+        &options.spine,
+        |row| {
+            route.push(f64::from(row[6]));
+            if let Some(sink) = series.as_deref_mut() {
+                sink.push(row);
+            }
+        },
+    );
+    let report = match simulated {
+        Ok(summary) => Some(summary),
+        Err(e) => {
+            warnings.push(Warning::new(
+                "spine_omitted",
+                format!("spine model not run: {e}"),
+            ));
+            None
+        }
+    };
+    ((report, route), warnings)
+}
+
+/// ISO 2631-5:2018 at the recording's own rate (its filter needs no resampling). Its clause 4 regime also
+/// depends on the spine model's seat contact, which runs concurrently: judged here by the seat peaks, then
+/// completed by [`with_seat_contact`].
+fn stage_iso2631_5_2018(
+    rec: &Recording,
+    options: &AssessmentOptions,
+) -> (Option<iso2631_5_2018::Iso2631_5_2018Report>, Vec<Warning>) {
+    let mut warnings = Vec::new();
+    let section = match iso2631_5_2018::evaluate(
         rec.axis(Axis::Z),
         rec.rate(),
         &options.exposure,
         options.subject.sex(),
-        contact_lost,
+        false,
         &options.constants_2018,
     ) {
         Ok(mut section) => {
@@ -268,5 +308,19 @@ fn evaluate_iso2631_5_2018(
             ));
             None
         }
-    }
+    };
+    (section, warnings)
+}
+
+/// The clause 4 regime with the spine model's seat contact (loss of contact makes it severe).
+fn with_seat_contact(
+    mut section: iso2631_5_2018::Iso2631_5_2018Report,
+    spine: Option<&spine::SpineReport>,
+    constants: &Constants2018,
+) -> iso2631_5_2018::Iso2631_5_2018Report {
+    let lost = spine.is_some_and(|s| s.negative_seat_force);
+    section.conventions.seat_contact_lost = lost;
+    section.regime = Regime::classify(lost, section.conventions.max_abs_seat_z_ms2, constants);
+    section.regime_note = section.regime.note().map(str::to_owned);
+    section
 }
