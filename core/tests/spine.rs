@@ -1,9 +1,10 @@
 //! The 4-body spine model against closed forms, a second integration method, the frequency-domain
 //! solution and the human-data envelopes of Boileau & Rakheja's validation.
 
+use spinedose_core::spine::rk4::{Rk4Route, simulate_route};
 use spinedose_core::spine::{
     Body, Integrator, MassScaling, ModelParams, SeatContact, Series, Simulation, SpineError,
-    SpineOptions, frequency_response, modal, simulate, simulate_summary,
+    SpineOptions, SpineReport, frequency_response, modal, simulate, simulate_summary,
 };
 use spinedose_core::{BodyMass, G_MS2, SampleRate};
 use std::f64::consts::PI;
@@ -460,4 +461,217 @@ fn a_constant_seat_acceleration_settles_to_the_added_weight() {
         let head = f64::from(sim.series.head_neck_z_ms2[end]);
         assert!((head - 1.0).abs() < 1e-5);
     }
+}
+
+/// Every f64 output of one run, per sample: seat and L5/S1 forces, then the four body accelerations.
+fn route_outputs(
+    input: &[f32],
+    fs: f64,
+    o: &SpineOptions,
+    m: BodyMass,
+    route: Rk4Route,
+) -> (SpineReport, [Vec<f64>; 6]) {
+    let mut out: [Vec<f64>; 6] = Default::default();
+    let report = simulate_route(input, rate(fs), m, o, route, |_, s| {
+        out[0].push(s.seat_force_n);
+        out[1].push(s.l5s1_force_n);
+        for (c, a) in out[2..].iter_mut().zip(s.acceleration_ms2) {
+            c.push(a);
+        }
+    })
+    .unwrap();
+    (report, out)
+}
+
+/// A deterministic broadband signal: a 32-bit LCG's white noise plus three sines, `rms`-ish m/s².
+fn broadband(fs: f64, n: usize, rms: f64) -> Vec<f32> {
+    let mut state = 0x2545_f491_u32;
+    (0..n)
+        .map(|i| {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let noise = f64::from(state >> 8) / f64::from(1u32 << 24) - 0.5;
+            let t = i as f64 / fs;
+            (rms * (1.7 * noise
+                + 0.6 * (2.0 * PI * 4.3 * t).sin()
+                + 0.4 * (2.0 * PI * 11.0 * t).sin()
+                + 0.3 * (2.0 * PI * 37.0 * t).sin())) as f32
+        })
+        .collect()
+}
+
+/// A step of `amp` m/s² at `t0_s`.
+fn step(fs: f64, n: usize, t0_s: f64, amp: f64) -> Vec<f32> {
+    (0..n)
+        .map(|i| {
+            if i as f64 / fs >= t0_s {
+                amp as f32
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// |a − b| relative to the larger of |b| and the channel's peak |b| (a body acceleration crosses zero,
+/// where a pointwise ratio means nothing).
+fn rel_to_peak(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let peak = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs() / peak.max(y.abs())))
+}
+
+/// A summary extreme and its time: equal to `tol`, and the time is the same sample unless the two
+/// samples tie to `tol` in both runs' series.
+fn same_extreme(
+    what: &str,
+    (v, t): (f64, f64),
+    (w, u): (f64, f64),
+    a: &[f64],
+    b: &[f64],
+    fs: f64,
+    tol: f64,
+) -> f64 {
+    let d = (v - w).abs() / w.abs().max(f64::MIN_POSITIVE);
+    assert!(d <= tol, "{what}: {v} vs {w}, relative {d:e}");
+    if t != u {
+        let (i, j) = ((t * fs).round() as usize, (u * fs).round() as usize);
+        assert!(
+            (a[i] - a[j]).abs() <= tol * w.abs() && (b[i] - b[j]).abs() <= tol * w.abs(),
+            "{what}: at {t} s vs {u} s without a tie"
+        );
+    }
+    d
+}
+
+#[test]
+fn rk4_fused_map_equals_the_stage_by_stage_rk4() {
+    let tol = 1e-9;
+    let mut worst_series = 0.0f64;
+    let mut worst_summary = 0.0f64;
+    let shocks = |fs: f64, n: usize| {
+        let a = half_sine(fs, n, 0.3, 0.04, 12.0);
+        let b = half_sine(fs, n, 1.1, 0.1, -9.0);
+        a.iter().zip(&b).map(|(x, y)| x + y).collect::<Vec<f32>>()
+    };
+    let default = SpineOptions::default();
+    // masses-only at 20 kg: a pole at −5142 s⁻¹, so RK4's stability limit (0.49 ms) sets the sub-step
+    let light = (
+        SpineOptions {
+            scaling: MassScaling::MassesOnly,
+            ..SpineOptions::default()
+        },
+        mass(20.0),
+    );
+    let mut cases: Vec<(String, f64, Vec<f32>, SpineOptions, BodyMass)> = Vec::new();
+    for fs in [160.0, 1000.0, 7161.458, 500.0, 37.0] {
+        let n = (3.0 * fs) as usize;
+        let m = mass(75.0);
+        cases.push((
+            format!("shocks {fs} Hz"),
+            fs,
+            shocks(fs, n),
+            default.clone(),
+            m,
+        ));
+        cases.push((
+            format!("broadband {fs} Hz"),
+            fs,
+            broadband(fs, n, 1.5),
+            default.clone(),
+            m,
+        ));
+        cases.push((
+            format!("step {fs} Hz"),
+            fs,
+            step(fs, n, 0.25, 3.0),
+            default.clone(),
+            m,
+        ));
+    }
+    cases.push((
+        "broadband 1000 Hz, 20 kg masses-only".into(),
+        1000.0,
+        broadband(1000.0, 3000, 1.5),
+        light.0.clone(),
+        light.1,
+    ));
+    cases.push((
+        "shocks 160 Hz, 20 kg masses-only".into(),
+        160.0,
+        shocks(160.0, 480),
+        light.0,
+        light.1,
+    ));
+    let mut sub_steps_seen = Vec::new();
+    for (name, fs, input, o, m) in &cases {
+        let (map, a) = route_outputs(input, *fs, o, *m, Rk4Route::FusedMap);
+        let (stages, b) = route_outputs(input, *fs, o, *m, Rk4Route::StageByStage);
+        // the report's integrator, step and sub-steps are RK4's, whichever route
+        assert_eq!(map.integrator, Integrator::Rk4);
+        assert_eq!(map.step_s, stages.step_s, "{name}");
+        assert_eq!(
+            map.sub_steps_per_sample, stages.sub_steps_per_sample,
+            "{name}"
+        );
+        sub_steps_seen.push(map.sub_steps_per_sample);
+        for (c, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(x.len(), input.len());
+            let d = rel_to_peak(x, y);
+            assert!(d <= tol, "{name}: output {c} differs by {d:e}");
+            worst_series = worst_series.max(d);
+        }
+        let pairs = [
+            (&map.seat_force_n, &stages.seat_force_n, &a[0], &b[0]),
+            (&map.l5s1_force_n, &stages.l5s1_force_n, &a[1], &b[1]),
+        ];
+        for (p, q, x, y) in pairs {
+            assert_eq!(p.static_n, q.static_n);
+            for (v, w) in [
+                ((p.max, p.t_max_s), (q.max, q.t_max_s)),
+                ((p.min, p.t_min_s), (q.min, q.t_min_s)),
+            ] {
+                worst_summary = worst_summary.max(same_extreme(name, v, w, x, y, *fs, tol));
+            }
+        }
+        for (p, q) in map.bodies.iter().zip(&stages.bodies) {
+            assert_eq!(p.name, q.name);
+            let peak = q
+                .acceleration_ms2
+                .max
+                .abs()
+                .max(q.acceleration_ms2.min.abs());
+            for (v, w) in [
+                (p.acceleration_ms2.max, q.acceleration_ms2.max),
+                (p.acceleration_ms2.min, q.acceleration_ms2.min),
+            ] {
+                let d = (v - w).abs() / peak;
+                assert!(d <= tol, "{name}: {} extreme {v} vs {w}", p.name);
+                worst_summary = worst_summary.max(d);
+            }
+        }
+        assert_eq!(
+            map.seat_contact_lost_s, stages.seat_contact_lost_s,
+            "{name}"
+        );
+        assert_eq!(
+            map.negative_seat_force, stages.negative_seat_force,
+            "{name}"
+        );
+        // the rest of the report is shared code, identical
+        let mut same = map.clone();
+        same.seat_force_n = stages.seat_force_n.clone();
+        same.l5s1_force_n = stages.l5s1_force_n.clone();
+        same.bodies = stages.bodies.clone();
+        assert_eq!(same, stages, "{name}");
+        // the public route is the fused map
+        let public = simulate(input, rate(*fs), *m, o).unwrap();
+        assert_eq!(public.summary, map, "{name}");
+    }
+    println!("sub-steps per sample seen: {sub_steps_seen:?}");
+    println!("max relative difference: series {worst_series:.3e}, summary {worst_summary:.3e}");
+    assert!(
+        sub_steps_seen.contains(&7) && sub_steps_seen.contains(&1) && sub_steps_seen.contains(&3)
+    );
 }

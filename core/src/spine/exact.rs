@@ -35,6 +35,21 @@ impl ExactStep {
         }
     }
 
+    /// Any per-sample map of the form x_{k+1} = Φ x_k + Γ0 u_k + Γ1 u_{k+1}, e.g. sub-stepped RK4 on the
+    /// linear model ([`super::rk4::per_sample_map`]), so that it runs in the same [`Fused`] loop.
+    pub(crate) fn from_map(phi: Matrix8, gamma0: State, gamma1: State) -> Self {
+        Self {
+            phi,
+            gamma0,
+            gamma1,
+        }
+    }
+
+    /// Γ0 and Γ1, the weights of u_k and u_{k+1}.
+    pub fn gammas(&self) -> (&State, &State) {
+        (&self.gamma0, &self.gamma1)
+    }
+
     #[inline]
     pub fn step(&self, x: &mut State, u0: f64, u1: f64) {
         *x = self.phi * *x + self.gamma0 * u0 + self.gamma1 * u1;

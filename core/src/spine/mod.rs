@@ -251,6 +251,18 @@ fn run(
     options: &SpineOptions,
     sink: impl FnMut(f64, &Sample),
 ) -> Result<SpineReport, SpineError> {
+    run_with(input, fs, body_mass, options, rk4::Rk4Route::FusedMap, sink)
+}
+
+/// [`run`] on a chosen RK4 route for linear contact (the stage-by-stage one only for the equality test).
+fn run_with(
+    input: &[f32],
+    fs: SampleRate,
+    body_mass: BodyMass,
+    options: &SpineOptions,
+    rk4_route: rk4::Rk4Route,
+    sink: impl FnMut(f64, &Sample),
+) -> Result<SpineReport, SpineError> {
     if input.is_empty() {
         return Err(SpineError::EmptyInput);
     }
@@ -294,16 +306,26 @@ fn run(
                 },
             );
             let rk = Rk4::new(&ss, dt, n, compression_only);
-            let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
-                let k1 = rk.derivative(x, u0);
-                let acc = Rk4::accelerations(&k1, u0);
-                if let Some(u1) = u1 {
-                    rk.step_from(x, k1, u0, u1);
-                }
-                acc
-            };
-            let (x, t) = integrate(input, &ss, compression_only, advance, sink);
-            (rk.h_s(), n, x, t)
+            if !compression_only && rk4_route == rk4::Rk4Route::FusedMap {
+                // linear contact: RK4 is one fixed linear map per sample, x_{k+1} = Φ x_k + Γ0 u_k +
+                // Γ1 u_{k+1} with Φ = P(hA)ⁿ, so it runs in the exact step's fused loop (equal to the
+                // stage-by-stage loop below to rounding; see rk4::per_sample_map)
+                let map = rk4::per_sample_map(&ss, dt, n);
+                let fused = Fused::new(&map, &ss, &params);
+                let (x, t) = integrate_exact(input, &fused, sink);
+                (rk.h_s(), n, x, t)
+            } else {
+                let advance = |x: &mut State, u0: f64, u1: Option<f64>| {
+                    let k1 = rk.derivative(x, u0);
+                    let acc = Rk4::accelerations(&k1, u0);
+                    if let Some(u1) = u1 {
+                        rk.step_from(x, k1, u0, u1);
+                    }
+                    acc
+                };
+                let (x, t) = integrate(input, &ss, compression_only, advance, sink);
+                (rk.h_s(), n, x, t)
+            }
         }
         Integrator::Exact => {
             let fused = Fused::new(&ExactStep::new(&ss.a, &ss.b, dt), &ss, &params);
