@@ -1,5 +1,6 @@
 //! 8-hour, 1 kHz seat z record (28.8 M samples) through the 4-body model: RK4 (sub-stepped, one sub-step
-//! per sample at 1 kHz) and the exact first-order-hold step, with and without keeping the series.
+//! per sample at 1 kHz; on linear contact its per-sample map runs in the exact step's fused loop) and the
+//! exact first-order-hold step, with and without keeping the series.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spinedose_core::spine::{Integrator, SpineOptions, simulate, simulate_summary};

@@ -669,6 +669,17 @@ fn rk4_fused_map_equals_the_stage_by_stage_rk4() {
         let public = simulate(input, rate(*fs), *m, o).unwrap();
         assert_eq!(public.summary, map, "{name}");
     }
+    // compression-only contact is non-linear: both routes are the stage-by-stage RK4, bit for bit
+    let contact = SpineOptions {
+        contact: SeatContact::CompressionOnly,
+        ..SpineOptions::default()
+    };
+    let input = half_sine(160.0, 480, 0.3, 0.1, -15.0);
+    let m = mass(75.0);
+    let (r, a) = route_outputs(&input, 160.0, &contact, m, Rk4Route::FusedMap);
+    let (q, b) = route_outputs(&input, 160.0, &contact, m, Rk4Route::StageByStage);
+    assert!(r.seat_contact_lost_s > 0.0);
+    assert_eq!((r, a), (q, b));
     println!("sub-steps per sample seen: {sub_steps_seen:?}");
     println!("max relative difference: series {worst_series:.3e}, summary {worst_summary:.3e}");
     assert!(

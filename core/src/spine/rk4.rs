@@ -3,6 +3,10 @@
 //! RK4's real-axis stability limit is h·|λ| ≈ 2.785; the default model has a real pole near −1343 s⁻¹,
 //! so steps above ≈ 2.07 ms diverge (500 Hz data sits on that edge). Inside a sample interval the input is
 //! interpolated linearly, which is the same first-order hold the exact step assumes.
+//!
+//! With linear contact the sub-stepped RK4 is one fixed linear map per sample ([`per_sample_map`]:
+//! x_{k+1} = Φ x_k + Γ₀ u_k + Γ₁ u_{k+1}, Φ = P(hA)ⁿ), run in the exact step's fused loop at its speed;
+//! compression-only contact is non-linear and keeps the stage-by-stage [`Rk4`].
 
 use super::exact::ExactStep;
 use super::model::{Matrix8, State, StateSpace};
