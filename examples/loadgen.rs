@@ -35,22 +35,22 @@ async fn main() -> Result<(), Box<dyn std::error::Error>> {
         .build()?;
     if let Some(file) = arg(&args, "--upload") {
         let body = std::fs::read(&file)?;
+        let len = body.len();
         let content_type = arg(&args, "--content-type").unwrap_or_else(|| "text/csv".into());
         let started = Instant::now();
         let r = client
             .post(&url)
             .bearer_auth(&key)
             .header("content-type", content_type)
-            .body(body.clone())
+            .body(body)
             .send()
             .await?;
         let status = r.status();
         let text = r.text().await?;
         let s = started.elapsed().as_secs_f64();
         println!(
-            "upload {} bytes: HTTP {status} in {s:.3} s = {:.1} MB/s",
-            body.len(),
-            body.len() as f64 / 1e6 / s
+            "upload {len} bytes: HTTP {status} in {s:.3} s = {:.1} MB/s",
+            len as f64 / 1e6 / s
         );
         if !status.is_success() {
             eprintln!("{text}");
