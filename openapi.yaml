@@ -544,6 +544,7 @@ paths:
       operationId: healthz
       responses:
         '200':
+          description: The process is alive
           content:
             text/plain:
               schema:
@@ -571,6 +572,7 @@ paths:
       operationId: readyz
       responses:
         '200':
+          description: The database answers and every migration is applied
           content:
             text/plain:
               schema:

@@ -9,14 +9,14 @@ use axum::response::{IntoResponse, Response};
 use std::time::Instant;
 
 /// Alive.
-#[utoipa::path(get, path = "/healthz", tag = "operations", responses((status = 200, body = String)))]
+#[utoipa::path(get, path = "/healthz", tag = "operations", responses((status = 200, description = "The process is alive", body = String)))]
 pub async fn healthz() -> &'static str {
     "ok"
 }
 
 /// Ready: the database answers and every migration is applied.
 #[utoipa::path(get, path = "/readyz", tag = "operations", responses(
-    (status = 200, body = String),
+    (status = 200, description = "The database answers and every migration is applied", body = String),
     (status = 500, description = "Not ready", body = Problem, content_type = "application/problem+json"),
 ))]
 pub async fn readyz(State(ctx): State<ApiContext>) -> Result<&'static str, ApiError> {
