@@ -10,6 +10,7 @@
 # Usage: scripts/bench-e2e.sh   (env: HOURS=8 RATE=1000 CONNECTIONS=64 DURATION_S=10 BEFORE=)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/lib-job.sh
 HOURS="${HOURS:-8}"
 RATE="${RATE:-1000}"
 CONNECTIONS="${CONNECTIONS:-64}"
@@ -69,20 +70,8 @@ if [ -z "$rec" ]; then
   rec=$(curl -sS -H "$auth" "$url/api/v1/recordings?limit=1" | grep -o '"id":"[^"]*"' | head -n 1 | cut -d '"' -f 4)
 fi
 
-rss() { awk -v k="$1" '$1 == k":" { printf "%.0f", $2 / 1024 }' "/proc/$server/status"; }
-sleep 1
-echo 5 > "/proc/$server/clear_refs"
-start=$(date +%s.%N)
-aid=$(curl -sS --fail-with-body -H "$auth" -H "Content-Type: application/json" -d "{\"recording_id\":\"$rec\"}" \
-  "$url/api/v1/assessments" | grep -o '"id":"[^"]*"' | head -n 1 | cut -d '"' -f 4)
-status=""
-for _ in $(seq 1 6000); do
-  status=$(curl -sS -H "$auth" "$url/api/v1/assessments/$aid" | grep -o '"status":"[a-z]*"' | head -n 1)
-  case "$status" in *done*|*failed*) break ;; esac
-  sleep 0.05
-done
-end=$(date +%s.%N)
-echo "job: $status, POST -> done $(echo "$end - $start" | bc) s, server peak RSS during it $(rss VmHWM) MiB"
+measure_job "$url" "$auth" "$rec" "$server"
+aid=$JOB_ID
 
 echo "GET /api/v1/assessments/{id} (done), $CONNECTIONS connections, $DURATION_S s:"
 "$TARGET/release/examples/loadgen" "$url/api/v1/assessments/$aid" "$key" \

@@ -5,6 +5,7 @@
 # Usage: scripts/bench-job.sh            (env: HOURS=8 RATE=1000; BIN=path/to/spinedose to measure another build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/lib-job.sh
 HOURS="${HOURS:-8}"
 RATE="${RATE:-1000}"
 TARGET="${CARGO_TARGET_DIR:-target}"
@@ -21,20 +22,7 @@ for _ in $(seq 1 100); do grep -q "listening on" "$work/stdout" 2>/dev/null && b
 url=$(grep -o 'listening on http://[^ ]*' "$work/stdout" | cut -d ' ' -f 3)
 auth="Authorization: Bearer $(cat "$work/data/initial-api-key")"
 
-rss() { awk -v k="$1" '$1 == k":" { printf "%.0f", $2 / 1024 }' "/proc/$server/status"; }
 rec=$(curl -sS --fail-with-body -H "$auth" -H "Content-Type: application/octet-stream" --data-binary @"$work/day.bin" \
   "$url/api/v1/recordings?format=raw-f32le&sample_rate_hz=$RATE" | grep -o '"id":"[^"]*"' | head -n 1 | cut -d '"' -f 4)
-sleep 1
-echo 5 > "/proc/$server/clear_refs"
-idle=$(rss VmRSS)
-start=$(date +%s.%N)
-aid=$(curl -sS --fail-with-body -H "$auth" -H "Content-Type: application/json" -d "{\"recording_id\":\"$rec\"}" \
-  "$url/api/v1/assessments" | grep -o '"id":"[^"]*"' | head -n 1 | cut -d '"' -f 4)
-status=""
-for _ in $(seq 1 6000); do
-  status=$(curl -sS -H "$auth" "$url/api/v1/assessments/$aid" | grep -o '"status":"[a-z]*"' | head -n 1)
-  case "$status" in *done*|*failed*) break ;; esac
-  sleep 0.05
-done
-end=$(date +%s.%N)
-echo "job ${HOURS} h x ${RATE} Hz: $status, POST -> done $(echo "$end - $start" | bc) s; server RSS before the job ${idle} MiB, peak during it $(rss VmHWM) MiB"
+echo -n "${HOURS} h x ${RATE} Hz "
+measure_job "$url" "$auth" "$rec" "$server"

@@ -4,32 +4,20 @@
 //!
 //! Both functions are blocking computations; the service runs them off the async runtime.
 
-use spinedose_core::assessment::{self, AssessmentOptions};
+use spinedose_core::assessment::AssessmentOptions;
 use spinedose_core::decimate::SeriesPoints;
-use spinedose_core::ingest::{self, Decoded, IngestError, IngestOptions};
 use spinedose_core::report::Report;
-use spinedose_core::spine::{DecimatingSink, SeriesSink};
+use spinedose_core::spine::DecimatingSink;
 use spinedose_core::{Recording, Warning};
-use std::io::Read;
 
 /// Points kept per stored model signal (the series endpoint decimates further on request).
 pub const STORED_SERIES_POINTS: usize = 10_000;
 
 /// Decodes a recording (reads `reader` to its end or to the first located error).
-pub fn decode(reader: impl Read, options: &IngestOptions) -> Result<Decoded, IngestError> {
-    ingest::decode(reader, options)
-}
+pub use spinedose_core::ingest::decode;
 
 /// Assesses a decoded recording; `series` receives every model output row while the model runs.
-pub fn assess(
-    recording: Recording,
-    source_warnings: Vec<Warning>,
-    options: &AssessmentOptions,
-    series: Option<&mut (dyn SeriesSink + Send)>,
-    progress: &mut dyn FnMut(f64),
-) -> Report {
-    assessment::assess(recording, source_warnings, options, series, progress)
-}
+pub use spinedose_core::assessment::assess;
 
 /// An assessment as the service keeps it: the report and each model signal min/max decimated to
 /// [`STORED_SERIES_POINTS`] while the model ran (no full-rate copy is ever held).
