@@ -310,7 +310,7 @@ impl ApiError {
         match self {
             Self::InvalidQuery { field, .. } => p.field = Some(field.clone()),
             Self::InvalidBody { field, .. } => p.field = field.clone(),
-            Self::InvalidInput(e) => p.field = Some(e.field.to_owned()),
+            Self::InvalidInput(e) => p.field = Some(request_path(e.field)),
             Self::InvalidRecording(e) => {
                 p.detail = e.to_string();
                 p.line = e.line;
@@ -320,6 +320,14 @@ impl ApiError {
             _ => {}
         }
         p
+    }
+}
+
+/// The body path of an exposure or subject field (`body_mass_kg` → `subject.body_mass_kg`).
+fn request_path(field: &str) -> String {
+    match field {
+        "age_years" | "body_mass_kg" | "sex" => format!("subject.{field}"),
+        _ => format!("exposure.{field}"),
     }
 }
 

@@ -74,7 +74,20 @@ async fn out_of_range_exposure_is_422_naming_the_field() {
         .assess(serde_json::json!({"recording_id": id, "exposure": {"daily_exposure_h": 30}}))
         .await;
     let p = problem(r, 422).await;
-    assert_eq!(p["field"], "daily_exposure_h");
+    assert_eq!(p["field"], "exposure.daily_exposure_h");
+    assert_eq!(p["code"], "invalid_input");
+    let r = app
+        .assess(serde_json::json!({"recording_id": id, "subject": {"body_mass_kg": 5}}))
+        .await;
+    let p = problem(r, 422).await;
+    assert_eq!(p["field"], "subject.body_mass_kg");
+    // A value of the wrong kind is refused by the schema, naming its path.
+    let r = app
+        .assess(serde_json::json!({"recording_id": id, "options": {"integrator": "euler"}}))
+        .await;
+    let p = problem(r, 422).await;
+    assert_eq!(p["field"], "options.integrator");
+    assert_eq!(p["code"], "invalid_body");
     app.stop().await;
 }
 
