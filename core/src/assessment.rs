@@ -247,6 +247,14 @@ fn stage_spine(
     mut series: Option<&mut (dyn SeriesSink + Send)>,
 ) -> ((Option<spine::SpineReport>, irf::ModelRoute), Vec<Warning>) {
     let mut warnings = Vec::new();
+    if options.spine.integrator == spine::Integrator::Exact
+        && options.spine.contact == spine::SeatContact::CompressionOnly
+    {
+        warnings.push(Warning::new(
+            "integrator_overridden",
+            "the exact step needs a linear model: with compression-only seat contact the spine model runs RK4 (spine.integrator says so)",
+        ));
+    }
     let mut route = irf::ModelRoute::new(options.subject.age_years(), rec.rate(), &options.irf);
     let simulated = spine::simulate_into(
         rec.axis(Axis::Z),
