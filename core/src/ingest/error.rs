@@ -40,12 +40,16 @@ pub enum IngestErrorKind {
     UnknownUnits,
     /// Malformed JSON or a JSON value of the wrong type.
     InvalidJson,
-    /// Raw binary whose length is not a whole number of 12-byte samples.
+    /// Raw binary (or a WAV data chunk) whose length is not a whole number of samples (frames).
     PartialSample,
     /// A line longer than the parser accepts (binary data read as text, or a broken file).
     LineTooLong,
     /// The format could not be recognised.
     UnknownFormat,
+    /// A WAV file whose RIFF structure is broken or truncated, or whose encoding is not read.
+    InvalidWav,
+    /// Integer PCM WAV without `scale_ms2_per_unit`, or a scale that does not fit the channels.
+    InvalidScale,
 }
 
 impl IngestErrorKind {
@@ -71,6 +75,8 @@ impl IngestErrorKind {
             Self::PartialSample => "partial_sample",
             Self::LineTooLong => "line_too_long",
             Self::UnknownFormat => "unknown_format",
+            Self::InvalidWav => "invalid_wav",
+            Self::InvalidScale => "invalid_scale",
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Reading recordings: CSV (`,` `;` tab, decimal comma, header hints, `#` comments), telematics JSON
-//! and raw f32 little-endian, from any `std::io::Read`, into a [`Recording`] with located errors.
+//! raw f32 little-endian and WAV, from any `std::io::Read`, into a [`Recording`] with located errors.
 //!
 //! Every path streams: only the decoded f32 samples grow with the file. Units are converted to m/s²
 //! (g = 9.80665 m/s²) and axes mapped to ISO 2631-1 basicentric axes here, so later stages see one
@@ -15,6 +15,7 @@ mod number;
 mod raw;
 mod time;
 mod units;
+mod wav;
 
 pub use axis_map::{AxisMap, AxisMapError};
 pub use error::{IngestError, IngestErrorKind};
@@ -37,6 +38,9 @@ pub enum Format {
     /// f32 little-endian, x,y,z interleaved, 12 bytes per sample (the HVM200 RAW layout).
     #[serde(rename = "raw-f32le")]
     RawF32Le,
+    /// RIFF/WAVE: PCM 16/24/32-bit or IEEE float 32/64-bit, plain or WAVE_FORMAT_EXTENSIBLE.
+    #[serde(rename = "wav")]
+    Wav,
 }
 
 impl Format {
@@ -45,22 +49,27 @@ impl Format {
             Self::Csv => "csv",
             Self::Json => "json",
             Self::RawF32Le => "raw-f32le",
+            Self::Wav => "wav",
         }
     }
 
-    /// `.csv`/`.txt`/`.tsv` → csv, `.json` → json, `.bin`/`.raw` → raw-f32le.
+    /// `.csv`/`.txt`/`.tsv` → csv, `.json` → json, `.bin`/`.raw` → raw-f32le, `.wav` → wav.
     pub fn from_file_name(name: &str) -> Option<Self> {
         let ext = name.rsplit_once('.')?.1.to_ascii_lowercase();
         match ext.as_str() {
             "csv" | "txt" | "tsv" | "dat" => Some(Self::Csv),
             "json" => Some(Self::Json),
             "bin" | "raw" | "f32" => Some(Self::RawF32Le),
+            "wav" | "wave" => Some(Self::Wav),
             _ => None,
         }
     }
 
-    /// Guess from the first bytes: `{` → JSON, mostly non-text → raw, else CSV.
+    /// Guess from the first bytes: `RIFF....WAVE` → WAV, `{` → JSON, mostly non-text → raw, else CSV.
     pub fn sniff(prefix: &[u8]) -> Self {
+        if prefix.len() >= 12 && prefix.starts_with(b"RIFF") && &prefix[8..12] == b"WAVE" {
+            return Self::Wav;
+        }
         let body = prefix.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(prefix);
         if body.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{') {
             return Self::Json;
@@ -91,7 +100,7 @@ impl std::fmt::Display for Format {
 
 /// Error of [`Format::from_str`](std::str::FromStr).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown format {0:?}: expected \"csv\", \"json\" or \"raw-f32le\"")]
+#[error("unknown format {0:?}: expected \"csv\", \"json\", \"raw-f32le\" or \"wav\"")]
 pub struct UnknownFormat(pub String);
 
 impl std::str::FromStr for Format {
@@ -101,6 +110,7 @@ impl std::str::FromStr for Format {
             "csv" | "txt" | "tsv" => Ok(Self::Csv),
             "json" => Ok(Self::Json),
             "raw-f32le" | "raw" | "bin" | "f32le" => Ok(Self::RawF32Le),
+            "wav" | "wave" => Ok(Self::Wav),
             _ => Err(UnknownFormat(s.to_string())),
         }
     }
@@ -122,6 +132,9 @@ pub struct IngestOptions {
     pub resample_irregular: bool,
     /// Size of the input in bytes if known: lets the parser reserve the sample vectors once.
     pub size_hint_bytes: Option<u64>,
+    /// WAV calibration, m/s² per sample unit: empty (none), one value for every channel or one per
+    /// channel. Required for integer PCM; float WAV is in `units` (m/s² by default) when empty.
+    pub scale_ms2_per_unit: Vec<f64>,
 }
 
 /// Where the samples came from and what the parser decided.
@@ -207,6 +220,29 @@ pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded
                 Format::RawF32Le,
                 options,
             )
+        }
+        Format::Wav => {
+            let wav = wav::read_wav(reader, options)?;
+            let mut decoded = assemble(
+                wav.columns,
+                wav.units,
+                wav.units_assumed,
+                None,
+                Some(wav.rate_hz),
+                Format::Wav,
+                options,
+            )?;
+            if !wav.ignored.is_empty() {
+                decoded.source.warnings.push(Warning::new(
+                    "wav_channels_ignored",
+                    format!(
+                        "the WAV file has {} channels: x, y, z are channels 1–3; {} ignored",
+                        wav.ignored.len() + 3,
+                        wav.ignored.join(", ")
+                    ),
+                ));
+            }
+            Ok(decoded)
         }
     }
 }
@@ -418,6 +454,10 @@ mod tests {
         assert_eq!(Format::from_file_name("a/b.JSON"), Some(Format::Json));
         assert_eq!(Format::from_file_name("rec.bin"), Some(Format::RawF32Le));
         assert_eq!(Format::from_file_name("rec"), None);
+        assert_eq!(Format::from_file_name("Rec.WAV"), Some(Format::Wav));
+        assert_eq!("wav".parse::<Format>(), Ok(Format::Wav));
+        assert_eq!(Format::sniff(b"RIFF\x24\0\0\0WAVEfmt "), Format::Wav);
+        assert_eq!(Format::sniff(b"RIFF\x24\0\0\0AVI "), Format::RawF32Le);
         assert_eq!(Format::sniff(b"  {\"x\":[]}"), Format::Json);
         assert_eq!(Format::sniff(b"t,x,y,z\n0,1,2,3\n"), Format::Csv);
         assert_eq!(
