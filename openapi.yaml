@@ -332,7 +332,8 @@ paths:
       - recordings
       summary: Upload a recording.
       description: |-
-        The body is the file (`text/csv`, `application/json`, `application/octet-stream` = raw f32 LE x,y,z) or
+        The body is the file (`text/csv`, `application/json`, `application/octet-stream` = raw f32 LE x,y,z,
+        `audio/wav` = WAV, also `audio/x-wav`, `audio/wave`) or
         `multipart/form-data` with a `file` part and an optional `metadata` JSON part (labels). Decoding options
         and labels are query parameters. With `Idempotency-Key`, a repeat of the same request returns the first
         result; the same key with a different request is 422.
@@ -340,7 +341,7 @@ paths:
       parameters:
       - name: format
         in: query
-        description: '`csv`, `json` or `raw-f32le`; inferred from the content type or file name when absent.'
+        description: '`csv`, `json`, `raw-f32le` or `wav`; inferred from the content type or file name when absent.'
         required: false
         schema:
           type: string
@@ -360,6 +361,14 @@ paths:
       - name: axis_map
         in: query
         description: Axis mapping to ISO basicentric axes, e.g. `x=-y,y=x,z=z`.
+        required: false
+        schema:
+          type: string
+      - name: scale_ms2_per_unit
+        in: query
+        description: |-
+          WAV calibration in m/s² per sample unit: one value, or one per channel comma-separated
+          (`0.001,0.001,0.002`). Required for integer PCM WAV; float WAV is in `units` without it.
         required: false
         schema:
           type: string
@@ -404,6 +413,13 @@ paths:
             schema:
               type: object
           application/octet-stream:
+            schema:
+              type: array
+              items:
+                type: integer
+                format: int32
+                minimum: 0
+          audio/wav:
             schema:
               type: array
               items:
@@ -970,6 +986,7 @@ components:
       - csv
       - json
       - raw-f32le
+      - wav
     GravityRemoval:
       type: string
       description: What to subtract before the assessments (`--gravity-removal mean|none`).
@@ -1652,6 +1669,8 @@ components:
       - partial_sample
       - line_too_long
       - unknown_format
+      - invalid_wav
+      - invalid_scale
       - invalid_stored_request
       - computation_panicked
       - attempts_exhausted

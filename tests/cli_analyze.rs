@@ -285,3 +285,69 @@ fn every_documented_value_of_every_enumerated_option_is_accepted() {
         }
     }
 }
+
+/// A plain 3-channel 16-bit PCM WAV (written by hand: the service has no WAV writer dependency).
+fn pcm16_wav(rate: u32, frames: &[[i16; 3]]) -> Vec<u8> {
+    let data: Vec<u8> = frames
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let mut out = b"RIFF".to_vec();
+    out.extend((36 + data.len() as u32).to_le_bytes());
+    out.extend(b"WAVEfmt ");
+    out.extend(16u32.to_le_bytes());
+    out.extend(1u16.to_le_bytes()); // PCM
+    out.extend(3u16.to_le_bytes());
+    out.extend(rate.to_le_bytes());
+    out.extend((rate * 6).to_le_bytes());
+    out.extend(6u16.to_le_bytes());
+    out.extend(16u16.to_le_bytes());
+    out.extend(b"data");
+    out.extend((data.len() as u32).to_le_bytes());
+    out.extend(data);
+    out
+}
+
+#[test]
+fn a_pcm_wav_is_analysed_with_its_header_rate_and_scale() {
+    let rate = 500u32;
+    // 4 s; z = 1 m/s² at 4 Hz in counts of 1e-3 m/s², x and y at half and a fifth of it.
+    let frames: Vec<[i16; 3]> = (0..4 * rate)
+        .map(|i| {
+            let s = (2.0 * std::f64::consts::PI * 4.0 * f64::from(i) / f64::from(rate)).sin();
+            [(500.0 * s) as i16, (200.0 * s) as i16, (1000.0 * s) as i16]
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("x.wav");
+    std::fs::write(&path, pcm16_wav(rate, &frames)).unwrap();
+    let p = path.to_str().unwrap();
+
+    let r = report(&analyze(&[p, "--scale-ms2-per-unit", "0.001"]));
+    assert_eq!(r["input"]["sample_rate_hz"].as_f64(), Some(f64::from(rate)));
+    assert_eq!(r["input"]["samples"].as_u64(), Some(u64::from(4 * rate)));
+    // Per-channel scales: the same z, x and y doubled; the spine sees z only, so its peak matches.
+    let per = report(&analyze(&[p, "--scale-ms2-per-unit", "0.002,0.002,0.001"]));
+    assert_eq!(
+        per["spine"]["l5s1_force_n"]["max"],
+        r["spine"]["l5s1_force_n"]["max"]
+    );
+
+    // Without a scale: exit 2 naming the option.
+    let out = analyze(&[p]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("scale_ms2_per_unit") && err.contains("x.wav"),
+        "{err}"
+    );
+    // A scale list that fits neither one value nor the three channels.
+    let out = analyze(&[p, "--scale-ms2-per-unit", "0.001,0.001"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        analyze(&[p, "--format", "wav", "--scale-ms2-per-unit", "0.001"])
+            .status
+            .success()
+    );
+}

@@ -167,7 +167,11 @@ fn float32_extensible_equals_the_csv_exactly_with_the_header_rate() {
 fn plain_float32_and_float64_plain_and_extensible_equal_the_csv_exactly() {
     let rows = signal();
     let csv = csv_of(&rows).recording;
-    let f32_data: Vec<u8> = rows.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+    let f32_data: Vec<u8> = rows
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
     let f64_data: Vec<u8> = rows
         .iter()
         .flatten()
@@ -200,15 +204,25 @@ fn plain_float32_and_float64_plain_and_extensible_equal_the_csv_exactly() {
 fn pcm_16_24_32_equal_the_csv_within_half_a_count() {
     let rows = signal();
     let csv = csv_of(&rows);
-    for (bits, scale) in [(16u16, 12.0 / 32768.0), (24, 12.0 / 8_388_608.0), (32, 1e-6)] {
+    for (bits, scale) in [
+        (16u16, 12.0 / 32768.0),
+        (24, 12.0 / 8_388_608.0),
+        (32, 1e-6),
+    ] {
         let q = quantise(&rows, scale);
         let mut files = Vec::new();
         match bits {
             16 => {
-                let frames: Vec<Vec<i16>> =
-                    q.iter().map(|r| r.iter().map(|&v| v as i16).collect()).collect();
+                let frames: Vec<Vec<i16>> = q
+                    .iter()
+                    .map(|r| r.iter().map(|&v| v as i16).collect())
+                    .collect();
                 files.push(("hound", hound_wav(16, hound::SampleFormat::Int, &frames)));
-                let data: Vec<u8> = frames.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+                let data: Vec<u8> = frames
+                    .iter()
+                    .flatten()
+                    .flat_map(|v| v.to_le_bytes())
+                    .collect();
                 files.push(("plain", hand_wav(1, 16, 3, false, &data)));
             }
             24 => {
@@ -232,7 +246,10 @@ fn pcm_16_24_32_equal_the_csv_within_half_a_count() {
             // Half a count, plus f32 rounding of values up to ~11 m/s².
             let bound = scale / 2.0 + 11.0 * f64::from(f32::EPSILON);
             assert!(err <= bound, "{bits}-bit {writer}: {err} > {bound}");
-            assert!(err > 0.0 || bits == 32, "{bits}-bit {writer}: quantised exactly?");
+            assert!(
+                err > 0.0 || bits == 32,
+                "{bits}-bit {writer}: quantised exactly?"
+            );
             assert_eq!(d.recording.rate().hz(), f64::from(RATE));
             assert_eq!(d.source.units, Units::Ms2);
             assert!(d.source.warnings.is_empty(), "{:?}", d.source.warnings);
@@ -308,7 +325,11 @@ fn fewer_than_three_channels_is_refused() {
 #[test]
 fn a_truncated_data_chunk_is_located() {
     let rows = signal();
-    let data: Vec<u8> = rows.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+    let data: Vec<u8> = rows
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
     let full = hand_wav(3, 32, 3, false, &data);
     let cut = &full[..full.len() - 17];
     let e = decode(cut, &wav_options(&[])).unwrap_err();
@@ -324,7 +345,11 @@ fn a_truncated_data_chunk_is_located() {
 #[test]
 fn a_data_length_that_is_not_whole_frames_is_located() {
     let data = vec![0u8; 12 * 4 + 5];
-    let e = decode(hand_wav(3, 32, 3, false, &data).as_slice(), &wav_options(&[])).unwrap_err();
+    let e = decode(
+        hand_wav(3, 32, 3, false, &data).as_slice(),
+        &wav_options(&[]),
+    )
+    .unwrap_err();
     assert_eq!(e.kind, IngestErrorKind::PartialSample);
     assert!(e.byte_offset.is_some());
 }
@@ -337,7 +362,11 @@ fn wrong_or_garbage_headers_are_refused() {
     let mut not_wave = good.clone();
     not_wave[8..12].copy_from_slice(b"AVI ");
     cases.push(("not WAVE", not_wave, 0));
-    cases.push(("garbage", b"hello, this is not a wav file at all".to_vec(), 0));
+    cases.push((
+        "garbage",
+        b"hello, this is not a wav file at all".to_vec(),
+        0,
+    ));
     let mut tag = good.clone();
     tag[20..22].copy_from_slice(&0x0055u16.to_le_bytes()); // MP3
     cases.push(("mp3 tag", tag, 20));
@@ -385,7 +414,9 @@ fn wrong_or_garbage_headers_are_refused() {
 
 #[test]
 fn hound_reads_the_hand_written_files_the_same() {
-    let data: Vec<u8> = (0..30i16).flat_map(|v| (v * 100 - 1500).to_le_bytes()).collect();
+    let data: Vec<u8> = (0..30i16)
+        .flat_map(|v| (v * 100 - 1500).to_le_bytes())
+        .collect();
     let bytes = hand_wav_with(1, 16, 3, false, &data, false);
     let ours = decode(bytes.as_slice(), &wav_options(&[1.0])).unwrap();
     let theirs: Vec<i16> = hound::WavReader::new(bytes.as_slice())

@@ -84,6 +84,10 @@ pub enum ProblemCode {
     PartialSample,
     LineTooLong,
     UnknownFormat,
+    /// A WAV file whose RIFF structure is broken or truncated, or whose encoding is not read.
+    InvalidWav,
+    /// Integer PCM WAV without `scale_ms2_per_unit`, or a scale list that does not fit its channels.
+    InvalidScale,
     // A failed assessment
     /// The stored request no longer parses or validates.
     InvalidStoredRequest,
@@ -114,9 +118,8 @@ impl ProblemCode {
             Empty | TruncatedRow | NonNumericCell | NonFinite | BadTimestamp
             | DuplicateTimestamp | NonMonotonicTime | TimestampGap | TimestampJitter
             | SampleRateRequired | SampleRateMismatch | InvalidSampleRate | MissingColumns
-            | UnknownUnits | InvalidJson | PartialSample | LineTooLong | UnknownFormat => {
-                "invalid-recording"
-            }
+            | UnknownUnits | InvalidJson | PartialSample | LineTooLong | UnknownFormat
+            | InvalidWav | InvalidScale => "invalid-recording",
             InvalidStoredRequest => "assessment-failed",
             AttemptsExhausted => "attempts-exhausted",
             ComputationPanicked | Internal => "internal",
@@ -146,6 +149,8 @@ impl From<IngestErrorKind> for ProblemCode {
             IngestErrorKind::PartialSample => Self::PartialSample,
             IngestErrorKind::LineTooLong => Self::LineTooLong,
             IngestErrorKind::UnknownFormat => Self::UnknownFormat,
+            IngestErrorKind::InvalidWav => Self::InvalidWav,
+            IngestErrorKind::InvalidScale => Self::InvalidScale,
         }
     }
 }
@@ -228,7 +233,7 @@ pub enum ApiError {
     #[error("the upload exceeds the limit of {} MiB", .limit_bytes / (1024 * 1024))]
     PayloadTooLarge { limit_bytes: u64 },
     #[error(
-        "unsupported content type {0:?}: send text/csv, application/json, application/octet-stream or multipart/form-data"
+        "unsupported content type {0:?}: send text/csv, application/json, application/octet-stream, audio/wav or multipart/form-data"
     )]
     UnsupportedMediaType(String),
     #[error("this Idempotency-Key was used before with a different request")]

@@ -26,7 +26,7 @@ use utoipa::{IntoParams, ToSchema};
 #[derive(Debug, Default, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct UploadQuery {
-    /// `csv`, `json` or `raw-f32le`; inferred from the content type or file name when absent.
+    /// `csv`, `json`, `raw-f32le` or `wav`; inferred from the content type or file name when absent.
     pub format: Option<String>,
     /// `m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s².
     pub units: Option<String>,
@@ -34,6 +34,9 @@ pub struct UploadQuery {
     pub sample_rate_hz: Option<f64>,
     /// Axis mapping to ISO basicentric axes, e.g. `x=-y,y=x,z=z`.
     pub axis_map: Option<String>,
+    /// WAV calibration in m/s² per sample unit: one value, or one per channel comma-separated
+    /// (`0.001,0.001,0.002`). Required for integer PCM WAV; float WAV is in `units` without it.
+    pub scale_ms2_per_unit: Option<String>,
     /// Resample a recording with irregular timestamps instead of refusing it.
     #[serde(default)]
     pub resample_irregular: bool,
@@ -76,7 +79,27 @@ impl UploadQuery {
                 .unwrap_or_default(),
             resample_irregular: self.resample_irregular,
             size_hint_bytes,
+            scale_ms2_per_unit: self.scales()?,
         })
+    }
+
+    /// `scale_ms2_per_unit` as a list of finite numbers (empty when absent).
+    fn scales(&self) -> Result<Vec<f64>, ApiError> {
+        let Some(text) = self.scale_ms2_per_unit.as_deref() else {
+            return Ok(Vec::new());
+        };
+        text.split(',')
+            .map(|v| match v.trim().parse::<f64>() {
+                Ok(s) if s.is_finite() && s != 0.0 => Ok(s),
+                _ => Err(ApiError::InvalidQuery {
+                    field: "scale_ms2_per_unit".into(),
+                    detail: format!(
+                        "scale_ms2_per_unit: {v:?} is not a finite non-zero number (one value, or one per \
+                         channel separated by commas)"
+                    ),
+                }),
+            })
+            .collect()
     }
 
     fn labels(&self) -> Labels {
@@ -142,6 +165,7 @@ fn format_for(content_type: &str) -> Option<Format> {
         "text/csv" | "text/plain" | "text/tab-separated-values" => Some(Format::Csv),
         "application/json" => Some(Format::Json),
         "application/octet-stream" => Some(Format::RawF32Le),
+        "audio/wav" | "audio/x-wav" | "audio/wave" | "audio/vnd.wave" => Some(Format::Wav),
         _ => None,
     }
 }
@@ -158,7 +182,8 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
 
 /// Upload a recording.
 ///
-/// The body is the file (`text/csv`, `application/json`, `application/octet-stream` = raw f32 LE x,y,z) or
+/// The body is the file (`text/csv`, `application/json`, `application/octet-stream` = raw f32 LE x,y,z,
+/// `audio/wav` = WAV, also `audio/x-wav`, `audio/wave`) or
 /// `multipart/form-data` with a `file` part and an optional `metadata` JSON part (labels). Decoding options
 /// and labels are query parameters. With `Idempotency-Key`, a repeat of the same request returns the first
 /// result; the same key with a different request is 422.
@@ -170,6 +195,7 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
     ),
     request_body(description = "The recording file, or multipart with `file` and `metadata`", content(
         (String = "text/csv"), (Object = "application/json"), (Vec<u8> = "application/octet-stream"),
+        (Vec<u8> = "audio/wav"),
         (Object = "multipart/form-data"),
     )),
     responses(

@@ -36,7 +36,10 @@ pub(super) fn channel_name(index: usize) -> String {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Encoding {
     /// Signed little-endian integers in a container of `bytes`, `shift` low padding bits.
-    Int { bytes: usize, shift: u32 },
+    Int {
+        bytes: usize,
+        shift: u32,
+    },
     F32,
     F64,
 }
@@ -137,7 +140,10 @@ fn u32_at(b: &[u8], i: usize) -> u32 {
 fn parse_fmt(b: &[u8], at: u64) -> Result<Fmt, IngestError> {
     if b.len() < 16 {
         return Err(invalid(
-            format!("the fmt chunk holds {} bytes, at least 16 are needed", b.len()),
+            format!(
+                "the fmt chunk holds {} bytes, at least 16 are needed",
+                b.len()
+            ),
             at,
         ));
     }
@@ -309,7 +315,9 @@ pub(super) fn read_wav<R: Read>(
                 }
                 if len > MAX_FMT_BYTES {
                     return Err(invalid(
-                        format!("the fmt chunk declares {len} bytes (at most {MAX_FMT_BYTES} read)"),
+                        format!(
+                            "the fmt chunk declares {len} bytes (at most {MAX_FMT_BYTES} read)"
+                        ),
                         chunk_at + 4,
                     ));
                 }
@@ -319,7 +327,10 @@ pub(super) fn read_wav<R: Read>(
             }
             b"data" => {
                 if fmt.is_none() {
-                    return Err(invalid("the data chunk comes before any fmt chunk", chunk_at));
+                    return Err(invalid(
+                        "the data chunk comes before any fmt chunk",
+                        chunk_at,
+                    ));
                 }
                 break (r.pos, len);
             }
@@ -457,6 +468,9 @@ mod tests {
         let i20 = Encoding::Int { bytes: 3, shift: 4 };
         assert_eq!(decode_sample(i20, &[0x10, 0x00, 0x00]), 1.0);
         let i32 = Encoding::Int { bytes: 4, shift: 0 };
-        assert_eq!(decode_sample(i32, &i32::MIN.to_le_bytes()), f64::from(i32::MIN));
+        assert_eq!(
+            decode_sample(i32, &i32::MIN.to_le_bytes()),
+            f64::from(i32::MIN)
+        );
     }
 }
