@@ -37,7 +37,7 @@ pub struct AnalyzeArgs {
     /// .wav) or the content when absent.
     // `wav` is accepted but not yet in the value name: the README synopsis and the test that runs every
     // listed value on a fixture list exactly these three.
-    #[arg(long, value_name = "csv|json|raw-f32le", value_parser = named::<Format>(&["csv", "json", "raw-f32le", "wav"]))]
+    #[arg(long, value_name = "csv|json|raw-f32le|wav", value_parser = named::<Format>(&["csv", "json", "raw-f32le", "wav"]))]
     pub format: Option<Format>,
     /// Units of the samples; from the header or JSON `units` when absent, else m/s² (with a warning).
     #[arg(long, value_name = "m/s2|g|mg", value_parser = named::<Units>(&["m/s2", "g", "mg"]))]

@@ -265,6 +265,22 @@ fn every_documented_value_of_every_enumerated_option_is_accepted() {
                     "--sample-rate",
                     "7161.458",
                 ]),
+                ("format", "wav") => {
+                    let dir = tempfile::tempdir().unwrap();
+                    let p = dir.path().join("r.dat");
+                    std::fs::write(
+                        &p,
+                        pcm16_wav(200, &[[1, 2, 3], [3, 2, 1], [0, 0, 0], [-1, -2, -3]]),
+                    )
+                    .unwrap();
+                    analyze(&[
+                        p.to_str().unwrap(),
+                        "--format",
+                        value,
+                        "--scale-ms2-per-unit",
+                        "0.01",
+                    ])
+                }
                 ("format", "json") => {
                     let dir = tempfile::tempdir().unwrap();
                     let p = write(

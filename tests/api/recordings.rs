@@ -172,3 +172,69 @@ async fn delete_is_refused_while_assessments_exist() {
     .await;
     app.stop().await;
 }
+
+/// A PCM 16-bit, 3-channel RIFF/WAVE file.
+fn pcm16_wav(rate: u32, frames: &[[i16; 3]]) -> Vec<u8> {
+    let data: Vec<u8> = frames
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let mut out = b"RIFF".to_vec();
+    out.extend((36 + data.len() as u32).to_le_bytes());
+    out.extend(b"WAVEfmt ");
+    out.extend(16u32.to_le_bytes());
+    out.extend(1u16.to_le_bytes()); // PCM
+    out.extend(3u16.to_le_bytes());
+    out.extend(rate.to_le_bytes());
+    out.extend((rate * 6).to_le_bytes());
+    out.extend(6u16.to_le_bytes());
+    out.extend(16u16.to_le_bytes());
+    out.extend(b"data");
+    out.extend((data.len() as u32).to_le_bytes());
+    out.extend(data);
+    out
+}
+
+#[tokio::test]
+async fn a_wav_upload_takes_its_rate_from_the_header_and_its_scale_from_the_query() {
+    let app = spawn_app().await;
+    let frames: Vec<[i16; 3]> = (0..1000i16).map(|i| [i, -i, 2 * i]).collect();
+    let wav = pcm16_wav(250, &frames);
+
+    let p = problem(app.upload(wav.clone(), "audio/wav", "").await, 422).await;
+    assert_eq!(p["type"], "/problems/invalid-recording", "{p}");
+    assert!(
+        p["detail"].as_str().unwrap().contains("scale_ms2_per_unit"),
+        "{p}"
+    );
+
+    let r = app
+        .upload(wav, "audio/wav", "?scale_ms2_per_unit=0.001,0.002,0.004")
+        .await;
+    assert_eq!(r.status(), 201);
+    let s: serde_json::Value = r.json().await.unwrap();
+    assert_eq!(s["format"], "wav");
+    assert_eq!(s["sample_rate_hz"], 250.0);
+    assert_eq!(s["samples"], 1000);
+    let (recording, _) = app
+        .store
+        .load_recording(&s["id"].as_str().unwrap().parse().unwrap())
+        .await
+        .unwrap();
+    for (k, f) in frames.iter().enumerate() {
+        let expected = [
+            f64::from(f[0]) * 0.001,
+            f64::from(f[1]) * 0.002,
+            f64::from(f[2]) * 0.004,
+        ];
+        for (axis, e) in spinedose_core::Axis::ALL.iter().zip(expected) {
+            let got = f64::from(recording.axis(*axis)[k]);
+            assert!(
+                (got - e).abs() <= 1e-6 * e.abs().max(1.0),
+                "sample {k} {axis}: {got} vs {e}"
+            );
+        }
+    }
+    app.stop().await;
+}
