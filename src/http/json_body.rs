@@ -4,8 +4,11 @@
 use super::error::ApiError;
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
-use axum::http::header;
+use axum::http::{StatusCode, header};
 use serde::de::DeserializeOwned;
+
+/// axum's default body limit, which JSON bodies keep.
+const JSON_BODY_LIMIT_BYTES: u64 = 2 * 1024 * 1024;
 
 /// A deserialised JSON request body.
 pub struct ApiJson<T>(pub T);
@@ -24,11 +27,17 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for ApiJson<T> {
         if !(mime.eq_ignore_ascii_case("application/json") || mime.ends_with("+json")) {
             return Err(ApiError::UnsupportedMediaType(content_type));
         }
-        let bytes = Bytes::from_request(req, state)
-            .await
-            .map_err(|e| ApiError::BadRequest {
-                detail: e.body_text(),
-            })?;
+        let bytes = Bytes::from_request(req, state).await.map_err(|e| {
+            if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+                ApiError::PayloadTooLarge {
+                    limit_bytes: JSON_BODY_LIMIT_BYTES,
+                }
+            } else {
+                ApiError::BadRequest {
+                    detail: e.body_text(),
+                }
+            }
+        })?;
         let mut de = serde_json::Deserializer::from_slice(&bytes);
         let parsed = serde_path_to_error::deserialize::<_, T>(&mut de);
         if parsed.is_ok()

@@ -134,3 +134,20 @@ async fn a_panicking_computation_fails_the_job_and_the_server_keeps_serving() {
     assert_eq!(app.get("/healthz").send().await.unwrap().status(), 200);
     app.stop().await;
 }
+
+#[tokio::test]
+async fn an_oversized_json_body_is_413_naming_the_limit() {
+    let app = spawn_app().await;
+    let big = format!(r#"{{"recording_id": "{}"}}"#, "x".repeat(3 * 1024 * 1024));
+    let r = app
+        .post("/api/v1/assessments")
+        .header("content-type", "application/json")
+        .body(big)
+        .send()
+        .await
+        .unwrap();
+    let p = problem(r, 413).await;
+    assert_eq!(p["code"], "payload_too_large");
+    assert!(p["detail"].as_str().unwrap().contains("2 MiB"), "{p}");
+    app.stop().await;
+}
