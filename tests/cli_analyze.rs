@@ -3,6 +3,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "support/wav.rs"]
+mod wav;
+use wav::pcm16_wav;
+
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("core/tests/fixtures")
@@ -300,29 +304,6 @@ fn every_documented_value_of_every_enumerated_option_is_accepted() {
             );
         }
     }
-}
-
-/// A plain 3-channel 16-bit PCM WAV (written by hand: the service has no WAV writer dependency).
-fn pcm16_wav(rate: u32, frames: &[[i16; 3]]) -> Vec<u8> {
-    let data: Vec<u8> = frames
-        .iter()
-        .flatten()
-        .flat_map(|v| v.to_le_bytes())
-        .collect();
-    let mut out = b"RIFF".to_vec();
-    out.extend((36 + data.len() as u32).to_le_bytes());
-    out.extend(b"WAVEfmt ");
-    out.extend(16u32.to_le_bytes());
-    out.extend(1u16.to_le_bytes()); // PCM
-    out.extend(3u16.to_le_bytes());
-    out.extend(rate.to_le_bytes());
-    out.extend((rate * 6).to_le_bytes());
-    out.extend(6u16.to_le_bytes());
-    out.extend(16u16.to_le_bytes());
-    out.extend(b"data");
-    out.extend((data.len() as u32).to_le_bytes());
-    out.extend(data);
-    out
 }
 
 #[test]

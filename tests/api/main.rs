@@ -8,3 +8,5 @@ mod flow;
 mod helpers;
 mod openapi;
 mod recordings;
+#[path = "../support/wav.rs"]
+mod wav;
