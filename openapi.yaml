@@ -279,15 +279,15 @@ paths:
     get:
       tags:
       - operators
-      summary: List operators, newest first.
+      summary: List operators with their last-30-day figures and R at retirement, newest first or by risk.
       operationId: list_operators
       parameters:
       - name: cursor
         in: query
-        description: The previous page's `next_cursor`.
+        description: The previous page's `next_cursor` (opaque; only valid with the same `sort`).
         required: false
         schema:
-          $ref: '#/components/schemas/OperatorId'
+          type: string
       - name: limit
         in: query
         description: Page size, 1..=500 (default 50).
@@ -297,6 +297,22 @@ paths:
           format: int32
           maximum: 500
           minimum: 1
+      - name: sort
+        in: query
+        description: '`newest` (default) or `risk`.'
+        required: false
+        schema:
+          type: string
+          description: The order of the operator list.
+          enum:
+          - newest
+          - risk
+      - name: vehicle_id
+        in: query
+        description: Only operators with a recording carrying this machine label.
+        required: false
+        schema:
+          type: string
       responses:
         '200':
           description: One page of operators
@@ -539,6 +555,72 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '422':
           description: A day's activities add up to more than 24 h (`detail` names the date)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
+  /api/v1/operators/{id}/plots/{name}:
+    get:
+      tags:
+      - operators
+      summary: |-
+        An SVG plot of an operator: `days` (daily A(8) and VDV against the action and limit values, within
+        `from`/`to`) or `working-life` (R year by year, recorded / assumed / projected).
+      operationId: operator_plot
+      parameters:
+      - name: id
+        in: path
+        description: Operator id
+        required: true
+        schema:
+          type: string
+      - name: name
+        in: path
+        description: '`days.svg` or `working-life.svg`'
+        required: true
+        schema:
+          type: string
+      - name: from
+        in: query
+        description: First day, YYYY-MM-DD (inclusive; open when absent).
+        required: false
+        schema:
+          type: string
+      - name: to
+        in: query
+        description: Last day, YYYY-MM-DD (inclusive; open when absent).
+        required: false
+        schema:
+          type: string
+      responses:
+        '200':
+          description: SVG image
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+        '400':
+          description: A date does not parse
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such operator or plot
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: The days cannot be combined, or the working life needs `birth_year` or a day with S_ed
           content:
             application/problem+json:
               schema:
@@ -833,7 +915,9 @@ paths:
     delete:
       tags:
       - recordings
-      summary: Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them).
+      summary: |-
+        Delete a recording. Refused with 409 while assessments refer to it, unless `cascade=true`; the
+        operator's days no longer count it.
       operationId: delete_recording
       parameters:
       - name: id
@@ -842,6 +926,12 @@ paths:
         required: true
         schema:
           type: string
+      - name: cascade
+        in: query
+        description: Also delete its assessments (results, series); refused while one is queued or running.
+        required: false
+        schema:
+          type: boolean
       responses:
         '204':
           description: Deleted
@@ -858,7 +948,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '409':
-          description: Assessments refer to the recording
+          description: Assessments refer to the recording (`recording_in_use`), or with `cascade` one is queued or running (`recording_busy`)
           content:
             application/problem+json:
               schema:
@@ -951,7 +1041,7 @@ components:
           type:
           - string
           - 'null'
-          description: 'The activity''s label (not yet recorded: always null).'
+          description: The assessment's `exposure.activity` label, if it was given.
         assessment_id:
           $ref: '#/components/schemas/AssessmentId'
         duration_h:
@@ -1353,6 +1443,15 @@ components:
       type: object
       description: The optional, unvalidated form used by the API body and CLI flags (every field defaults as in the CLI).
       properties:
+        activity:
+          type:
+          - string
+          - 'null'
+          description: |-
+            What this recording stands for in the operator's day ("loader", "haul truck"): 1–100 characters,
+            no control characters. A label only: it changes no figure.
+          maxLength: 100
+          minLength: 1
         age_start_years:
           type:
           - number
@@ -1386,6 +1485,11 @@ components:
       - body_mass_kg
       - sex
       properties:
+        activity:
+          type:
+          - string
+          - 'null'
+          description: '`exposure.activity` as given (absent when none was).'
         age_start_years:
           type: number
           format: double
@@ -1791,6 +1895,59 @@ components:
           type:
           - string
           - 'null'
+    Last30Days:
+      type: object
+      description: An operator's recorded days in the last 30 days (today included, UTC).
+      required:
+      - from
+      - to
+      - days
+      properties:
+        days:
+          type: integer
+          format: int32
+          description: Recorded days in the window.
+          minimum: 0
+        from:
+          type: string
+          description: First day of the window, YYYY-MM-DD.
+        max_a8_class:
+          oneOf:
+          - $ref: '#/components/schemas/Class'
+            description: That day's Directive 2002/44/EC A(8) class.
+          - type: 'null'
+        max_a8_ms2:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The highest daily A(8), m/s² (null without an ISO 2631-1 figure in the window).
+        max_s_ed_mpa:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The highest daily S_ed, MPa.
+        max_vdv_class:
+          oneOf:
+          - $ref: '#/components/schemas/Class'
+            description: That day's Directive 2002/44/EC VDV class.
+          - type: 'null'
+        max_vdv_ms175:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The highest daily VDV, m/s^1.75.
+        s_ed_mpa:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'S̄ = (mean of the days'' S_ed⁶)^(1/6), MPa: the daily dose the working life carries forward.'
+        to:
+          type: string
+          description: Last day of the window (today), YYYY-MM-DD.
     LimitProfile:
       type: object
       description: Named exposure action and limit values per axis (A(8) in m/s², VDV in m/s^1.75).
@@ -2010,8 +2167,29 @@ components:
         external_id:
           type: string
           description: The `operator_id` label of this operator's recordings.
+        figures_problem:
+          type:
+          - string
+          - 'null'
+          description: Why the figures are missing when a stored day cannot be combined (e.g. more than 24 h).
         id:
           $ref: '#/components/schemas/OperatorId'
+        last_30_days:
+          oneOf:
+          - $ref: '#/components/schemas/Last30Days'
+            description: The recorded days of the last 30 (today included, UTC); null when `figures_problem` says why.
+          - type: 'null'
+        r_at_retirement:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: ISO 2631-5:2004 R through the retirement year (null without `birth_year` or a day with S_ed).
+        r_risk:
+          oneOf:
+          - $ref: '#/components/schemas/Risk'
+            description: 'The 2004 class of `r_at_retirement`: low (< 0.8), moderate, high (> 1.2).'
+          - type: 'null'
         retirement_age:
           type: integer
           format: int32
@@ -2161,8 +2339,29 @@ components:
               external_id:
                 type: string
                 description: The `operator_id` label of this operator's recordings.
+              figures_problem:
+                type:
+                - string
+                - 'null'
+                description: Why the figures are missing when a stored day cannot be combined (e.g. more than 24 h).
               id:
                 $ref: '#/components/schemas/OperatorId'
+              last_30_days:
+                oneOf:
+                - $ref: '#/components/schemas/Last30Days'
+                  description: The recorded days of the last 30 (today included, UTC); null when `figures_problem` says why.
+                - type: 'null'
+              r_at_retirement:
+                type:
+                - number
+                - 'null'
+                format: double
+                description: ISO 2631-5:2004 R through the retirement year (null without `birth_year` or a day with S_ed).
+              r_risk:
+                oneOf:
+                - $ref: '#/components/schemas/Risk'
+                  description: 'The 2004 class of `r_at_retirement`: low (< 0.8), moderate, high (> 1.2).'
+                - type: 'null'
               retirement_age:
                 type: integer
                 format: int32
@@ -2320,6 +2519,7 @@ components:
       - unknown_operator
       - section_unavailable
       - recording_in_use
+      - recording_busy
       - assessment_not_done
       - operator_exists
       - operator_has_recordings

@@ -62,6 +62,9 @@ pub struct AnalyzeArgs {
     /// Daily exposure time t_d in hours (ISO 2631-5 D_kd, ISO 2631-1 A(8) and daily VDV).
     #[arg(long, value_name = "HOURS", default_value_t = Exposure::default().daily_exposure_h())]
     pub daily_exposure_h: f64,
+    /// What this recording stands for in the operator's day (e.g. "loader"); repeated in the report.
+    #[arg(long, value_name = "LABEL")]
+    pub activity: Option<String>,
     /// Exposure days per year N (ISO 2631-5 R).
     #[arg(long, value_name = "DAYS", default_value_t = Exposure::default().days_per_year())]
     pub days_per_year: f64,
@@ -114,6 +117,7 @@ impl AnalyzeArgs {
         AssessmentInput {
             exposure: ExposureInput {
                 daily_exposure_h: Some(self.daily_exposure_h),
+                activity: self.activity.clone(),
                 days_per_year: Some(self.days_per_year),
                 age_start_years: Some(self.age_start),
                 exposure_years: Some(self.exposure_years),

@@ -11,6 +11,10 @@ pub mod cli;
 pub mod config;
 /// Correctable standards' constants: ISO 2631-5:2018's from a JSON file.
 pub mod constants;
+/// An operator's days and working life from the stored reports (never stale).
+pub mod days;
+/// The fleet figures of an operator (last 30 days, R at retirement) and the risk order.
+pub mod fleet;
 /// The HTTP layer: router, one file per resource, problem+json errors, auth, OpenAPI.
 pub mod http;
 /// Typed ids of stored rows (recordings, assessments).

@@ -151,3 +151,37 @@ export async function fetchPlot(id, name, signal) {
   const path = `${BASE}/assessments/${encodeURIComponent(id)}/plots/${encodeURIComponent(name)}.svg`;
   return (await request("GET", path, { accept: "image/svg+xml", signal })).text();
 }
+
+/** `GET /api/v1/operators?sort=&limit=&cursor=&vehicle_id=` → `{ items, next_cursor }`. */
+export async function listOperators({ sort = "risk", limit = 20, cursor, vehicleId } = {}) {
+  const query = new URLSearchParams({ sort, limit: String(limit) });
+  if (cursor) query.set("cursor", cursor);
+  if (vehicleId) query.set("vehicle_id", vehicleId);
+  return (await request("GET", `${BASE}/operators?${query}`)).json();
+}
+
+/** `GET /api/v1/operators/{id}` → the operator with its last-30-day figures. */
+export async function getOperator(id, signal) {
+  return (await request("GET", `${BASE}/operators/${encodeURIComponent(id)}`, { signal })).json();
+}
+
+/** `GET /api/v1/operators/{id}/days` → the days, oldest first. */
+export async function operatorDays(id, signal) {
+  return (await request("GET", `${BASE}/operators/${encodeURIComponent(id)}/days`, { signal })).json();
+}
+
+/** The days as CSV text (`Accept: text/csv`). */
+export async function operatorDaysCsv(id) {
+  return (await request("GET", `${BASE}/operators/${encodeURIComponent(id)}/days`, { accept: "text/csv" })).text();
+}
+
+/** `GET /api/v1/operators/{id}/working-life`; a 422 (no birth year, no S_ed yet) rejects with its problem. */
+export async function operatorWorkingLife(id, signal) {
+  return (await request("GET", `${BASE}/operators/${encodeURIComponent(id)}/working-life`, { signal })).json();
+}
+
+/** The SVG text of an operator plot (`days` or `working-life`). */
+export async function fetchOperatorPlot(id, name, signal) {
+  const path = `${BASE}/operators/${encodeURIComponent(id)}/plots/${encodeURIComponent(name)}.svg`;
+  return (await request("GET", path, { accept: "image/svg+xml", signal })).text();
+}

@@ -1,14 +1,16 @@
-// spinedose dashboard: a hash router over four views (sign in, new assessment, list, result).
+// spinedose dashboard: a hash router over six views (sign in, new assessment, list, result, fleet, operator).
 // ES modules, no build step, nothing fetched from outside this server.
 
 import { apiKey } from "./api.js";
 import { $ } from "./dom.js";
+import { setupFleet } from "./fleet.js";
 import { setupList } from "./list.js";
-import { setupNewAssessment } from "./new-assessment.js";
+import { loadOperatorChoices, setupNewAssessment } from "./new-assessment.js";
+import { leaveOperator, showOperator } from "./operator.js";
 import { leaveResult, showResult } from "./result.js";
 import { setupSignIn, signInMessage } from "./signin.js";
 
-const VIEWS = ["signin", "new", "list", "result"];
+const VIEWS = ["signin", "new", "list", "result", "fleet", "operator"];
 
 function showView(name) {
   for (const view of VIEWS) $(`#view-${view}`).hidden = view !== name;
@@ -28,23 +30,40 @@ function unauthorized() {
 }
 
 const list = setupList({ onUnauthorized: unauthorized });
+const fleet = setupFleet({ onUnauthorized: unauthorized });
 
 function route() {
   const path = location.hash.replace(/^#/, "") || "/";
   if (!apiKey.get()) {
     leaveResult();
+    leaveOperator();
     showView("signin");
     document.title = "Sign in — spinedose";
     return;
   }
   const result = path.match(/^\/assessments\/([^/]+)$/);
   if (result) {
+    leaveOperator();
     showView("result");
     document.title = "Assessment — spinedose";
     showResult(decodeURIComponent(result[1]), { onUnauthorized: unauthorized });
     return;
   }
   leaveResult();
+  const operator = path.match(/^\/operators\/([^/]+)$/);
+  if (operator) {
+    showView("operator");
+    document.title = "Operator — spinedose";
+    showOperator(decodeURIComponent(operator[1]), { onUnauthorized: unauthorized });
+    return;
+  }
+  leaveOperator();
+  if (path === "/operators") {
+    showView("fleet");
+    document.title = "Operators by risk — spinedose";
+    fleet.show();
+    return;
+  }
   if (path === "/assessments") {
     showView("list");
     document.title = "Recent assessments — spinedose";
@@ -53,6 +72,7 @@ function route() {
   }
   showView("new");
   document.title = "New assessment — spinedose";
+  loadOperatorChoices();
 }
 
 setupSignIn(() => {

@@ -1,8 +1,9 @@
 // Recent assessments, newest first, with cursor paging (a stack of cursors for "Newer").
 
 import { getRecording, listAssessments } from "./api.js";
+import { classBadge } from "./badge.js";
 import { $, h, showProblem } from "./dom.js";
-import { dateTime, explainProblem, num, riskClass, statusLabel } from "./format.js";
+import { dateTime, explainProblem, statusLabel } from "./format.js";
 
 const PAGE_SIZE = 10;
 
@@ -23,13 +24,6 @@ export function listRow(item) {
     a8: pick("a8_ms2") ?? report.iso2631_1?.a8_ms2,
     a8Class: pick("eu_a8") ?? pick("a8_class") ?? report.iso2631_1?.eu_2002_44?.a8,
   };
-}
-
-function classBadge(value, code) {
-  if (value === undefined || value === null) return "—";
-  if (!code) return num(value);
-  const risk = riskClass(code);
-  return h("span", { class: `badge tone-${risk.tone}`, title: risk.label }, num(value), h("span", { class: "visually-hidden" }, ` (${risk.short})`));
 }
 
 // Recording labels by recording id, for list items that carry only the recording's id.

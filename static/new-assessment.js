@@ -1,8 +1,8 @@
 // New assessment: pick or drop a file, set labels, exposure, subject and (Advanced) computation options,
 // upload with progress, then follow the job.
 
-import { createAssessment, uploadRecording } from "./api.js";
-import { $, showProblem } from "./dom.js";
+import { createAssessment, listOperators, uploadRecording } from "./api.js";
+import { $, h, showProblem } from "./dom.js";
 import { explainProblem, progressFraction, statusLabel } from "./format.js";
 import { followAssessment } from "./follow.js";
 
@@ -59,6 +59,7 @@ function readForm(form) {
   }
   const exposure = withoutUndefined({
     daily_exposure_h: numberField(form, "daily_exposure_h"),
+    activity: textField(form, "activity"),
     days_per_year: numberField(form, "days_per_year"),
     age_start_years: numberField(form, "age_start_years"),
     exposure_years: exposureYears,
@@ -220,4 +221,17 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
       start.disabled = false;
     }
   });
+}
+
+/** Fills the operator field's suggestions with the tenant's operators (a failure leaves it free text). */
+export async function loadOperatorChoices() {
+  const list = $("#operator-options");
+  try {
+    const page = await listOperators({ sort: "newest", limit: 500 });
+    list.replaceChildren(
+      ...(page.items || []).map((o) => h("option", { value: o.external_id }, o.display_name || o.external_id)),
+    );
+  } catch {
+    /* suggestions only */
+  }
 }

@@ -119,7 +119,7 @@ export function headline(report) {
   ];
 }
 
-function card(item) {
+export function card(item) {
   const risk = item.class === undefined ? null : riskClass(item.class);
   const available = typeof item.value === "number";
   return h(

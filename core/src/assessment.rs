@@ -10,6 +10,7 @@
 //! A stage that cannot run for this recording leaves its section `null` with a warning saying why; only
 //! inputs that make the whole assessment meaningless are errors.
 
+use crate::activity::ActivityLabel;
 use crate::axes::{Axis, Warning};
 use crate::condition::{self, GravityRemoval};
 use crate::exposure::{Exposure, Subject};
@@ -39,6 +40,8 @@ pub struct AssessmentOptions {
     /// ISO 2631-5:2018's constants (the reference values unless a user holding the standard corrects them).
     pub constants_2018: Constants2018,
     pub irf: IrfParams,
+    /// `exposure.activity`: a label the report repeats; no figure depends on it.
+    pub activity: Option<ActivityLabel>,
 }
 
 impl AssessmentOptions {
@@ -52,6 +55,7 @@ impl AssessmentOptions {
             limits_name: Limits::default(),
             constants_2018: Constants2018::default(),
             irf: IrfParams::default(),
+            activity: None,
         }
     }
 }
@@ -131,7 +135,8 @@ pub fn assess(
             gravity_detected: conditioned.gravity_detected,
             warnings,
         },
-        exposure: ExposureSection::new(&options.exposure, &options.subject),
+        exposure: ExposureSection::new(&options.exposure, &options.subject)
+            .with_activity(options.activity.as_ref()),
         iso2631_1,
         iso2631_5,
         iso2631_5_2018,

@@ -229,6 +229,11 @@ impl Subject {
 #[serde(deny_unknown_fields)]
 pub struct ExposureInput {
     pub daily_exposure_h: Option<f64>,
+    /// What this recording stands for in the operator's day ("loader", "haul truck"): 1–100 characters,
+    /// no control characters. A label only: it changes no figure.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(min_length = 1, max_length = 100))]
+    pub activity: Option<String>,
     pub days_per_year: Option<f64>,
     pub age_start_years: Option<f64>,
     pub exposure_years: Option<f64>,

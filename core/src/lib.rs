@@ -3,6 +3,8 @@
 //! No I/O beyond `std::io::Read` for parsers, no async, no database: every function here is a computation on
 //! values, so the service, the CLI, the tests and the benchmarks all call the same code.
 
+/// The label of the activity an assessed recording stands for (`exposure.activity`).
+pub mod activity;
 /// The whole pipeline: Recording + Exposure + Subject → Report (and the model's series).
 pub mod assessment;
 /// Axis names, per-axis triples and quality warnings shared by every stage.
@@ -38,6 +40,7 @@ pub mod spine;
 /// An operator's working life: ISO 2631-5:2004 R year by year from the recorded days' S_ed, with projections.
 pub mod working_life;
 
+pub use activity::ActivityLabel;
 pub use axes::{Axis, Warning, Xyz};
 pub use exposure::{BodyMass, Exposure, ExposureError, ExposureInput, Subject, SubjectInput};
 pub use recording::{Recording, RecordingError, SampleRate};

@@ -5,6 +5,7 @@
 //! and the service deserialises one from JSON, so both routes share the defaults, the validation and the
 //! error naming the field.
 
+use crate::activity::ActivityLabel;
 use crate::assessment::AssessmentOptions;
 use crate::condition::GravityRemoval;
 use crate::exposure::{ExposureError, ExposureInput, SubjectInput};
@@ -112,6 +113,12 @@ impl AssessmentInput {
         let limits = o.limits.unwrap_or_default();
         options.limits = limits.profile();
         options.limits_name = limits;
+        options.activity = self
+            .exposure
+            .activity
+            .as_deref()
+            .map(ActivityLabel::new)
+            .transpose()?;
         Ok(options)
     }
 
@@ -121,6 +128,7 @@ impl AssessmentInput {
         Self {
             exposure: ExposureInput {
                 daily_exposure_h: Some(e.daily_exposure_h()),
+                activity: options.activity.as_ref().map(|a| a.as_str().to_owned()),
                 days_per_year: Some(e.days_per_year()),
                 age_start_years: Some(e.age_start_years()),
                 exposure_years: Some(f64::from(e.exposure_years())),

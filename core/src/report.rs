@@ -2,6 +2,7 @@
 //!
 //! Sections that cannot be computed for a recording are `null`, and `input.warnings` says why.
 
+use crate::activity::ActivityLabel;
 use crate::axes::{Axis, Warning, Xyz};
 use crate::condition::GravityRemoval;
 use crate::exposure::{Exposure, Subject};
@@ -58,6 +59,9 @@ pub struct ExposureSection {
     pub age_years: f64,
     pub body_mass_kg: f64,
     pub sex: Sex,
+    /// `exposure.activity` as given (absent when none was).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub activity: Option<String>,
 }
 
 impl ExposureSection {
@@ -70,6 +74,14 @@ impl ExposureSection {
             age_years: subject.age_years(),
             body_mass_kg: subject.body_mass().kg(),
             sex: subject.sex(),
+            activity: None,
+        }
+    }
+
+    pub fn with_activity(self, activity: Option<&ActivityLabel>) -> Self {
+        Self {
+            activity: activity.map(|a| a.as_str().to_owned()),
+            ..self
         }
     }
 }

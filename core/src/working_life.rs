@@ -292,8 +292,9 @@ pub struct WorkingLife {
     pub assumptions: Vec<String>,
 }
 
-/// (mean of v⁶)^(1/6) through the overflow-safe [`SixthPowerNorm`]: (Σ v⁶)^(1/6) / n^(1/6).
-fn sixth_power_mean(values: impl IntoIterator<Item = f64>) -> Option<(f64, u32)> {
+/// S̄ = (mean of v⁶)^(1/6) through the overflow-safe [`SixthPowerNorm`]: (Σ v⁶)^(1/6) / n^(1/6), with n;
+/// `None` for no values.
+pub fn sixth_power_mean(values: impl IntoIterator<Item = f64>) -> Option<(f64, u32)> {
     let mut norm = SixthPowerNorm::new();
     let mut count: u32 = 0;
     for v in values {

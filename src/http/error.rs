@@ -61,6 +61,8 @@ pub enum ProblemCode {
     // State
     /// Assessments refer to the recording, so it cannot be deleted.
     RecordingInUse,
+    /// A cascading delete waits for the recording's queued or running assessments.
+    RecordingBusy,
     /// Series and plots exist once the assessment is done.
     AssessmentNotDone,
     /// The tenant has an operator with this `external_id` already.
@@ -132,9 +134,11 @@ impl ProblemCode {
             UnsupportedMediaType => "unsupported-media-type",
             IdempotencyKeyReused => "idempotency-key-reused",
             QueueFull => "queue-full",
-            RecordingInUse | AssessmentNotDone | OperatorExists | OperatorHasRecordings => {
-                "conflict"
-            }
+            RecordingInUse
+            | RecordingBusy
+            | AssessmentNotDone
+            | OperatorExists
+            | OperatorHasRecordings => "conflict",
             Empty | TruncatedRow | NonNumericCell | NonFinite | BadTimestamp
             | DuplicateTimestamp | NonMonotonicTime | TimestampGap | TimestampJitter
             | SampleRateRequired | SampleRateMismatch | InvalidSampleRate | MissingColumns
@@ -262,8 +266,14 @@ pub enum ApiError {
     UnsupportedMediaType(String),
     #[error("this Idempotency-Key was used before with a different request")]
     IdempotencyKeyReused,
-    #[error("{n} assessment(s) refer to this recording; it cannot be deleted while they exist")]
+    #[error(
+        "{n} assessment(s) refer to this recording; delete with ?cascade=true to delete them too"
+    )]
     RecordingInUse { n: i64 },
+    #[error(
+        "{n} assessment(s) of this recording are queued or running; delete it once they have finished"
+    )]
+    RecordingBusy { n: i64 },
     #[error("the assessment is {status}; {what} exist once it is done")]
     AssessmentNotDone {
         status: crate::jobs::Status,
@@ -288,6 +298,21 @@ pub enum ApiError {
     Store(#[from] StoreError),
     #[error("internal error: {0}")]
     Internal(String),
+}
+
+impl From<crate::days::DaysError> for ApiError {
+    fn from(e: crate::days::DaysError) -> Self {
+        use crate::days::DaysError;
+        match e {
+            DaysError::Store(e) => Self::Store(e),
+            DaysError::DayExceeds24h { date, detail } => Self::DayExceeds24h {
+                date: date.to_string(),
+                detail,
+            },
+            DaysError::InvalidFigures { detail } => Self::InvalidDayFigures { detail },
+            DaysError::InvalidOperator { field, detail } => Self::InvalidOperator { field, detail },
+        }
+    }
 }
 
 fn missing_detail(m: Missing) -> String {
@@ -323,6 +348,7 @@ impl ApiError {
             Self::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             Self::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::RecordingInUse { .. }
+            | Self::RecordingBusy { .. }
             | Self::AssessmentNotDone { .. }
             | Self::OperatorExists { .. }
             | Self::OperatorHasRecordings { .. } => StatusCode::CONFLICT,
@@ -353,6 +379,7 @@ impl ApiError {
             Self::UnsupportedMediaType(_) => ProblemCode::UnsupportedMediaType,
             Self::IdempotencyKeyReused => ProblemCode::IdempotencyKeyReused,
             Self::RecordingInUse { .. } => ProblemCode::RecordingInUse,
+            Self::RecordingBusy { .. } => ProblemCode::RecordingBusy,
             Self::AssessmentNotDone { .. } => ProblemCode::AssessmentNotDone,
             Self::QueueFull { .. } => ProblemCode::QueueFull,
             Self::OperatorExists { .. } => ProblemCode::OperatorExists,

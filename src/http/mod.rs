@@ -5,6 +5,8 @@
 pub mod assessments;
 /// Bearer API key authentication and the request's tenant.
 pub mod auth;
+/// `Accept: text/csv` negotiation and RFC 4180 cells.
+pub mod csv_body;
 /// `ApiError` and the single place errors become problem+json.
 pub mod error;
 /// Security headers (CSP, nosniff, framing, referrer) on every response.
@@ -13,6 +15,8 @@ pub mod headers;
 pub mod json_body;
 /// The OpenAPI document, the router built from annotated handlers, Swagger UI.
 pub mod openapi;
+/// SVG plots of an operator: daily A(8)/VDV bars, working-life R.
+pub mod operator_plots;
 /// Operators (CRUD), an operator's days and working life.
 pub mod operators;
 /// `/healthz`, `/readyz`, `/metrics`, and the HTTP latency middleware.

@@ -1,7 +1,7 @@
 //! The router, built from utoipa-annotated handlers so the OpenAPI document cannot drift from the code,
 //! and the document itself (`spinedose openapi`, `GET /api/openapi.json`, Swagger UI at `/docs`).
 
-use super::{ApiContext, assessments, operators, ops, plots, recordings};
+use super::{ApiContext, assessments, operator_plots, operators, ops, plots, recordings};
 use axum::extract::DefaultBodyLimit;
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
@@ -70,6 +70,7 @@ pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
         .routes(routes!(operators::get, operators::patch, operators::delete))
         .routes(routes!(operators::days))
         .routes(routes!(operators::get_working_life))
+        .routes(routes!(operator_plots::operator_plot))
         .routes(routes!(ops::healthz))
         .routes(routes!(ops::readyz))
         .routes(routes!(ops::metrics))

@@ -3,11 +3,13 @@
 //! once it exists; a day is computed from the stored reports on every request, so it is never stale.
 
 use super::auth::Tenant;
+use super::csv_body::{cell, csv_response, wants_csv};
 use super::error::{ApiError, Missing, Problem, ResultExt};
 use super::json_body::ApiJson;
 use super::{ApiContext, Page};
-use crate::ids::{AssessmentId, OperatorId, RecordingId};
-use crate::store::StoreError;
+use crate::days::{Day, DayView, DaysError, days_from_rows, operator_days, working_life_of};
+use crate::fleet::{FleetFigures, Last30Days, by_risk, fleet_figures};
+use crate::ids::OperatorId;
 use crate::store::operators::{
     ActivityRow, Created, ExternalId, Operator, OperatorDeleted, OperatorProfile,
 };
@@ -16,18 +18,12 @@ use axum::Json;
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use chrono::{DateTime, Datelike, NaiveDate, Utc};
+use chrono::{Datelike, NaiveDate, Utc};
 use serde::{Deserialize, Deserializer, Serialize};
-use spinedose_core::iso2631_1::Eu2002_44;
-use spinedose_core::operator_day::{
-    DayActivity, LumbarFigures, OperatorDayError, WholeBodyFigures, combine_day,
-};
-use spinedose_core::report::Report;
-use spinedose_core::working_life::{
-    RecordedDay, RecordedDays, WorkingLife, WorkingLifeError, WorkingLifePlan, working_life,
-};
-use spinedose_core::{Axis, Sex, Xyz};
-use std::collections::{BTreeMap, HashSet};
+use spinedose_core::Sex;
+use spinedose_core::iso2631_5::risk::Risk;
+use spinedose_core::working_life::WorkingLife;
+use std::collections::HashMap;
 use utoipa::{IntoParams, ToSchema};
 
 /// An operator as the API shows it.
@@ -44,11 +40,24 @@ pub struct OperatorView {
     pub retirement_age: u32,
     pub days_per_year: u32,
     pub created_at: Timestamp,
+    /// The recorded days of the last 30 (today included, UTC); null when `figures_problem` says why.
+    pub last_30_days: Option<Last30Days>,
+    /// ISO 2631-5:2004 R through the retirement year (null without `birth_year` or a day with S_ed).
+    pub r_at_retirement: Option<f64>,
+    /// The 2004 class of `r_at_retirement`: low (< 0.8), moderate, high (> 1.2).
+    pub r_risk: Option<Risk>,
+    /// Why the figures are missing when a stored day cannot be combined (e.g. more than 24 h).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub figures_problem: Option<String>,
 }
 
-impl From<Operator> for OperatorView {
-    fn from(o: Operator) -> Self {
+impl OperatorView {
+    fn new(o: Operator, figures: Result<FleetFigures, String>) -> Self {
         let p = o.profile;
+        let (figures, figures_problem) = match figures {
+            Ok(f) => (Some(f), None),
+            Err(problem) => (None, Some(problem)),
+        };
         Self {
             id: o.id,
             external_id: o.external_id,
@@ -60,8 +69,40 @@ impl From<Operator> for OperatorView {
             retirement_age: p.retirement_age,
             days_per_year: p.days_per_year,
             created_at: o.created_at,
+            r_at_retirement: figures.as_ref().and_then(|f| f.r_at_retirement),
+            r_risk: figures.as_ref().and_then(|f| f.r_risk),
+            last_30_days: figures.map(|f| f.last_30_days),
+            figures_problem,
         }
     }
+}
+
+/// The fleet figures from one operator's activity rows as of `today`; a day that cannot be combined is the
+/// operator's problem, not the list's.
+fn figures_of(
+    operator: &Operator,
+    rows: &[ActivityRow],
+    today: NaiveDate,
+) -> Result<Result<FleetFigures, String>, ApiError> {
+    match days_from_rows(rows, None, Some(today)) {
+        Ok(days) => Ok(Ok(fleet_figures(operator, &days, today))),
+        Err(DaysError::Store(e)) => Err(e.into()),
+        Err(other) => Ok(Err(other.to_string())),
+    }
+}
+
+/// The operator as the API shows it, with its fleet figures as of today.
+async fn view(
+    ctx: &ApiContext,
+    tenant: &str,
+    operator: Operator,
+) -> Result<OperatorView, ApiError> {
+    let rows = ctx
+        .store
+        .operator_activities(tenant, &operator.external_id)
+        .await?;
+    let figures = figures_of(&operator, &rows, Utc::now().date_naive())?;
+    Ok(OperatorView::new(operator, figures))
 }
 
 /// A new operator: `external_id` and, all optional, its profile.
@@ -83,6 +124,16 @@ pub struct NewOperator {
     pub retirement_age: Option<i64>,
     /// 1 to 366 (default 240).
     pub days_per_year: Option<i64>,
+}
+
+/// The `[from, to]` of a day range (either open).
+pub(crate) fn parse_range(
+    q: &DaysQuery,
+) -> Result<(Option<NaiveDate>, Option<NaiveDate>), ApiError> {
+    Ok((
+        parse_date("from", q.from.as_deref())?,
+        parse_date("to", q.to.as_deref())?,
+    ))
 }
 
 /// A JSON merge patch of an operator's profile: an absent field is unchanged, `null` clears it (back to
@@ -271,7 +322,12 @@ fn operator_id(id: &str) -> Result<OperatorId, ApiError> {
         .map_err(|_| ApiError::NotFound(Missing::Operator))
 }
 
-async fn load(ctx: &ApiContext, tenant: &str, id: &str) -> Result<Operator, ApiError> {
+/// The tenant's operator of a path id (404 otherwise).
+pub(crate) async fn load_operator(
+    ctx: &ApiContext,
+    tenant: &str,
+    id: &str,
+) -> Result<Operator, ApiError> {
     ctx.store
         .operator(tenant, &operator_id(id)?)
         .await
@@ -304,8 +360,11 @@ pub async fn create(
     {
         Created::New(operator) => {
             let location = format!("/api/v1/operators/{}", operator.id);
-            let mut response =
-                (StatusCode::CREATED, Json(OperatorView::from(*operator))).into_response();
+            let mut response = (
+                StatusCode::CREATED,
+                Json(view(&ctx, &tenant, *operator).await?),
+            )
+                .into_response();
             if let Ok(v) = HeaderValue::from_str(&location) {
                 response.headers_mut().insert(header::LOCATION, v);
             }
@@ -317,18 +376,44 @@ pub async fn create(
     }
 }
 
-/// Cursor of the operator list.
+/// The order of the operator list.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum OperatorSort {
+    /// Newest operator first (the default).
+    #[default]
+    Newest,
+    /// Highest risk first: R at retirement, then the last 30 days' highest A(8), then VDV; operators
+    /// without figures last.
+    Risk,
+}
+
+/// Paging, order and filter of the operator list.
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct ListOperatorsQuery {
-    /// The previous page's `next_cursor`.
-    pub cursor: Option<OperatorId>,
+    /// The previous page's `next_cursor` (opaque; only valid with the same `sort`).
+    pub cursor: Option<String>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]
     pub limit: Option<u32>,
+    /// `newest` (default) or `risk`.
+    #[param(inline)]
+    pub sort: Option<OperatorSort>,
+    /// Only operators with a recording carrying this machine label.
+    pub vehicle_id: Option<String>,
 }
 
-/// List operators, newest first.
+fn bad_cursor(detail: &str) -> ApiError {
+    ApiError::InvalidQuery {
+        field: "cursor".into(),
+        detail: format!(
+            "cursor: {detail}; pass the previous page's next_cursor with the same sort"
+        ),
+    }
+}
+
+/// List operators with their last-30-day figures and R at retirement, newest first or by risk.
 #[utoipa::path(
     get, path = "/api/v1/operators", tag = "operators", operation_id = "list_operators",
     params(ListOperatorsQuery),
@@ -344,17 +429,76 @@ pub async fn list(
     Tenant(tenant): Tenant,
     Query(q): Query<ListOperatorsQuery>,
 ) -> Result<Json<Page<OperatorView>>, ApiError> {
+    let limit = q.limit.unwrap_or(50).clamp(1, 500) as usize;
+    let vehicle = q.vehicle_id.as_deref();
+    let today = Utc::now().date_naive();
+    if q.sort.unwrap_or_default() == OperatorSort::Risk {
+        return Ok(Json(
+            by_risk_page(&ctx, &tenant, q.cursor.as_deref(), limit, vehicle, today).await?,
+        ));
+    }
+    let before = q
+        .cursor
+        .as_deref()
+        .map(|c| {
+            c.parse::<OperatorId>()
+                .map_err(|_| bad_cursor("not an operator id"))
+        })
+        .transpose()?;
     let (rows, more) = ctx
         .store
-        .list_operators(&tenant, q.cursor.as_ref(), q.limit.unwrap_or(50))
+        .list_operators(&tenant, before.as_ref(), limit as u32, vehicle)
         .await?;
-    let items: Vec<OperatorView> = rows.into_iter().map(OperatorView::from).collect();
-    let next_cursor = if more {
-        items.last().map(|o| o.id.to_string())
-    } else {
-        None
-    };
+    let mut items = Vec::with_capacity(rows.len());
+    for operator in rows {
+        items.push(view(&ctx, &tenant, operator).await?);
+    }
+    let next_cursor = more
+        .then(|| items.last().map(|o| o.id.to_string()))
+        .flatten();
     Ok(Json(Page { items, next_cursor }))
+}
+
+/// A page of the whole fleet ranked by risk; the cursor is the offset of the page's first operator.
+async fn by_risk_page(
+    ctx: &ApiContext,
+    tenant: &str,
+    cursor: Option<&str>,
+    limit: usize,
+    vehicle: Option<&str>,
+    today: NaiveDate,
+) -> Result<Page<OperatorView>, ApiError> {
+    let offset = cursor
+        .map(|c| {
+            c.parse::<usize>()
+                .map_err(|_| bad_cursor("not a risk-order offset"))
+        })
+        .transpose()?
+        .unwrap_or(0);
+    let operators = ctx.store.all_operators(tenant, vehicle).await?;
+    let mut rows: HashMap<String, Vec<ActivityRow>> = HashMap::new();
+    for (external_id, row) in ctx.store.tenant_activities(tenant).await? {
+        rows.entry(external_id).or_default().push(row);
+    }
+    let mut ranked = Vec::with_capacity(operators.len());
+    for operator in operators {
+        let own = rows
+            .get(&operator.external_id)
+            .map_or(&[][..], Vec::as_slice);
+        let figures = figures_of(&operator, own, today)?;
+        ranked.push((operator, figures));
+    }
+    // Stable on the newest-first input: equal risks keep the newest operator first.
+    ranked.sort_by(|a, b| by_risk(a.1.as_ref().ok(), b.1.as_ref().ok()));
+    let more = ranked.len() > offset.saturating_add(limit);
+    let items: Vec<OperatorView> = ranked
+        .into_iter()
+        .skip(offset)
+        .take(limit)
+        .map(|(operator, figures)| OperatorView::new(operator, figures))
+        .collect();
+    let next_cursor = more.then(|| (offset + items.len()).to_string());
+    Ok(Page { items, next_cursor })
 }
 
 /// Get an operator.
@@ -373,7 +517,8 @@ pub async fn get(
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
 ) -> Result<Json<OperatorView>, ApiError> {
-    Ok(Json(load(&ctx, &tenant, &id).await?.into()))
+    let operator = load_operator(&ctx, &tenant, &id).await?;
+    Ok(Json(view(&ctx, &tenant, operator).await?))
 }
 
 /// Change an operator's profile (JSON merge patch; `external_id` does not change).
@@ -395,14 +540,14 @@ pub async fn patch(
     Path(id): Path<String>,
     ApiJson(body): ApiJson<OperatorPatch>,
 ) -> Result<Json<OperatorView>, ApiError> {
-    let current = load(&ctx, &tenant, &id).await?;
+    let current = load_operator(&ctx, &tenant, &id).await?;
     let profile = body.apply(current.profile)?;
     let updated = ctx
         .store
         .update_operator(&tenant, &current.id, &profile)
         .await
         .or_not_found(Missing::Operator)?;
-    Ok(Json(updated.into()))
+    Ok(Json(view(&ctx, &tenant, updated).await?))
 }
 
 /// Whether a delete takes the operator's recordings with it.
@@ -443,51 +588,6 @@ pub async fn delete(
     }
 }
 
-/// One activity of a day: a recording's latest done assessment.
-#[derive(Clone, Debug, Serialize, ToSchema)]
-pub struct ActivityView {
-    pub assessment_id: AssessmentId,
-    pub recording_id: RecordingId,
-    /// The activity's label (not yet recorded: always null).
-    pub activity: Option<String>,
-    /// t_d: the assessment's `exposure.daily_exposure_h`.
-    pub duration_h: f64,
-    /// The assessment's own A(8) (highest axis), m/s².
-    pub a8_ms2: Option<f64>,
-    /// The assessment's own daily VDV (highest axis), m/s^1.75.
-    pub vdv_ms175: Option<f64>,
-    /// The assessment's own S_ed, MPa.
-    pub s_ed_mpa: Option<f64>,
-}
-
-/// An operator's day (UTC date of its recordings' `measured_at`), combined per DESIGN.md.
-#[derive(Clone, Debug, Serialize, ToSchema)]
-pub struct DayView {
-    /// YYYY-MM-DD.
-    pub date: String,
-    /// Σ t_d, h.
-    pub duration_h: f64,
-    pub activities: Vec<ActivityView>,
-    /// A_j(8) = √(Σ_i A_j,i(8)²) per axis, m/s² (null when an activity has no ISO 2631-1 section).
-    pub a8_axes_ms2: Option<Xyz<f64>>,
-    /// The day's A(8): the highest axis.
-    pub a8_ms2: Option<f64>,
-    pub a8_axis: Option<Axis>,
-    /// VDV_j = (Σ_i VDV_j,i⁴)^¼ per axis, m/s^1.75.
-    pub vdv_axes_ms175: Option<Xyz<f64>>,
-    pub vdv_ms175: Option<f64>,
-    pub vdv_axis: Option<Axis>,
-    /// HSE points summed per axis, the highest axis.
-    pub hse_points: Option<f64>,
-    /// D_kd = [Σ_i D_k,i⁶ t_d,i / t_m,i]^(1/6) per axis, m/s² (null when an activity has no ISO 2631-5
-    /// section).
-    pub daily_dose_ms2: Option<Xyz<f64>>,
-    /// ISO 2631-5:2004 S_ed from the day's D_kd, MPa.
-    pub s_ed_mpa: Option<f64>,
-    /// Directive 2002/44/EC classes of the day's A(8) and VDV.
-    pub eu_2002_44: Option<Eu2002_44>,
-}
-
 fn parse_date(field: &str, v: Option<&str>) -> Result<Option<NaiveDate>, ApiError> {
     v.map(|s| {
         NaiveDate::parse_from_str(s, "%Y-%m-%d").map_err(|e| ApiError::InvalidQuery {
@@ -496,131 +596,6 @@ fn parse_date(field: &str, v: Option<&str>) -> Result<Option<NaiveDate>, ApiErro
         })
     })
     .transpose()
-}
-
-/// The UTC date of an RFC 3339 `measured_at`; other text names no day.
-fn day_of(measured_at: Option<&str>) -> Option<NaiveDate> {
-    measured_at
-        .and_then(|s| DateTime::parse_from_rfc3339(s).ok())
-        .map(|t| t.with_timezone(&Utc).date_naive())
-}
-
-fn day_figures_error(assessment: &AssessmentId, e: OperatorDayError) -> ApiError {
-    ApiError::InvalidDayFigures {
-        detail: format!("assessment {assessment}: {e}"),
-    }
-}
-
-/// One activity from a stored report: the view and the core's parsed figures.
-fn activity(row: &ActivityRow) -> Result<(ActivityView, DayActivity), ApiError> {
-    let report: Report = serde_json::from_str(&row.report).map_err(|e| {
-        ApiError::Store(StoreError::Corrupt(format!(
-            "assessment {}: report: {e}",
-            row.assessment_id
-        )))
-    })?;
-    let whole_body = report
-        .iso2631_1
-        .as_ref()
-        .map(|r| {
-            WholeBodyFigures::new(
-                Xyz::new(r.axes.x.a8_ms2, r.axes.y.a8_ms2, r.axes.z.a8_ms2),
-                Xyz::new(
-                    r.axes.x.vdv_daily_ms175,
-                    r.axes.y.vdv_daily_ms175,
-                    r.axes.z.vdv_daily_ms175,
-                ),
-            )
-        })
-        .transpose()
-        .map_err(|e| day_figures_error(&row.assessment_id, e))?;
-    let lumbar = report
-        .iso2631_5
-        .as_ref()
-        .map(|r| {
-            LumbarFigures::new(
-                Xyz::new(r.axes.x.dose_ms2, r.axes.y.dose_ms2, r.axes.z.dose_ms2),
-                r.measured_s,
-            )
-        })
-        .transpose()
-        .map_err(|e| day_figures_error(&row.assessment_id, e))?;
-    let duration_h = report.exposure.daily_exposure_h;
-    let day_activity = DayActivity::new(duration_h, whole_body, lumbar)
-        .map_err(|e| day_figures_error(&row.assessment_id, e))?;
-    let view = ActivityView {
-        assessment_id: row.assessment_id.clone(),
-        recording_id: row.recording_id.clone(),
-        activity: None,
-        duration_h,
-        a8_ms2: report.iso2631_1.as_ref().map(|r| r.a8_ms2),
-        vdv_ms175: report.iso2631_1.as_ref().map(|r| r.vdv_daily_ms175),
-        s_ed_mpa: report.iso2631_5.as_ref().map(|r| r.s_ed_mpa),
-    };
-    Ok((view, day_activity))
-}
-
-/// The operator's days within `[from, to]` (either open), oldest first.
-async fn days_of(
-    ctx: &ApiContext,
-    tenant: &str,
-    operator: &Operator,
-    from: Option<NaiveDate>,
-    to: Option<NaiveDate>,
-) -> Result<Vec<(NaiveDate, DayView)>, ApiError> {
-    let rows = ctx
-        .store
-        .operator_activities(tenant, &operator.external_id)
-        .await?;
-    let mut seen = HashSet::new();
-    let mut by_day: BTreeMap<NaiveDate, Vec<(ActivityView, DayActivity)>> = BTreeMap::new();
-    for row in &rows {
-        // Rows come newest assessment first per recording: the first is the latest done one.
-        if !seen.insert(row.recording_id.clone()) {
-            continue;
-        }
-        let Some(date) = day_of(row.measured_at.as_deref()) else {
-            continue;
-        };
-        if from.is_some_and(|f| date < f) || to.is_some_and(|t| date > t) {
-            continue;
-        }
-        by_day.entry(date).or_default().push(activity(row)?);
-    }
-    let mut days = Vec::with_capacity(by_day.len());
-    for (date, activities) in by_day {
-        let figures: Vec<DayActivity> = activities.iter().map(|(_, a)| *a).collect();
-        let day = combine_day(&figures).map_err(|e| match e {
-            OperatorDayError::DurationsExceedDay { .. } => ApiError::DayExceeds24h {
-                date: date.to_string(),
-                detail: e.to_string(),
-            },
-            other => ApiError::InvalidDayFigures {
-                detail: format!("day {date}: {other}"),
-            },
-        })?;
-        let wb = day.iso2631_1;
-        let lumbar = day.iso2631_5;
-        days.push((
-            date,
-            DayView {
-                date: date.to_string(),
-                duration_h: day.duration_h,
-                activities: activities.into_iter().map(|(v, _)| v).collect(),
-                a8_axes_ms2: wb.map(|w| w.a8_axes_ms2),
-                a8_ms2: wb.map(|w| w.a8_ms2),
-                a8_axis: wb.map(|w| w.a8_axis),
-                vdv_axes_ms175: wb.map(|w| w.vdv_axes_ms175),
-                vdv_ms175: wb.map(|w| w.vdv_ms175),
-                vdv_axis: wb.map(|w| w.vdv_axis),
-                hse_points: wb.map(|w| w.hse_points),
-                daily_dose_ms2: lumbar.map(|l| l.daily_dose_ms2),
-                s_ed_mpa: lumbar.map(|l| l.s_ed_mpa),
-                eu_2002_44: wb.map(|w| w.eu_2002_44),
-            },
-        ));
-    }
-    Ok(days)
 }
 
 /// Date range of the day list.
@@ -633,16 +608,7 @@ pub struct DaysQuery {
     pub to: Option<String>,
 }
 
-/// A JSON value's text as a CSV cell (enums serialise as strings).
-fn cell<T: Serialize>(v: &Option<T>) -> String {
-    match v.as_ref().map(serde_json::to_value) {
-        Some(Ok(serde_json::Value::String(s))) => s,
-        Some(Ok(serde_json::Value::Null)) | None | Some(Err(_)) => String::new(),
-        Some(Ok(other)) => other.to_string(),
-    }
-}
-
-fn days_csv(days: &[(NaiveDate, DayView)]) -> String {
+fn days_csv(days: &[Day]) -> String {
     let mut out = String::from(
         "date,activities,duration_h,a8_ms2,a8_axis,vdv_ms175,vdv_axis,hse_points,s_ed_mpa,eu_a8,eu_vdv\n",
     );
@@ -691,35 +657,14 @@ pub async fn days(
     Query(q): Query<DaysQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let from = parse_date("from", q.from.as_deref())?;
-    let to = parse_date("to", q.to.as_deref())?;
-    let operator = load(&ctx, &tenant, &id).await?;
-    let days = days_of(&ctx, &tenant, &operator, from, to).await?;
-    let wants_csv = headers
-        .get(header::ACCEPT)
-        .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.to_ascii_lowercase().contains("text/csv"));
-    if wants_csv {
-        return Ok((
-            [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
-            days_csv(&days),
-        )
-            .into_response());
+    let (from, to) = parse_range(&q)?;
+    let operator = load_operator(&ctx, &tenant, &id).await?;
+    let days = operator_days(&*ctx.store, &tenant, &operator, from, to).await?;
+    if wants_csv(&headers) {
+        return Ok(csv_response(days_csv(&days)));
     }
     let items: Vec<DayView> = days.into_iter().map(|(_, d)| d).collect();
     Ok(Json(items).into_response())
-}
-
-fn working_life_error(e: WorkingLifeError) -> ApiError {
-    match e {
-        WorkingLifeError::InvalidOperator { field, message } => ApiError::InvalidOperator {
-            field: field.to_owned(),
-            detail: format!("{field}: {message}"),
-        },
-        other => ApiError::InvalidDayFigures {
-            detail: other.to_string(),
-        },
-    }
 }
 
 /// An operator's working life: ISO 2631-5:2004 R year by year from the recorded days' S_ed, as of today
@@ -740,32 +685,8 @@ pub async fn get_working_life(
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
 ) -> Result<Json<WorkingLife>, ApiError> {
-    let operator = load(&ctx, &tenant, &id).await?;
-    let p = &operator.profile;
-    let Some(birth_year) = p.birth_year else {
-        return Err(ApiError::InvalidOperator {
-            field: "birth_year".into(),
-            detail:
-                "birth_year: the operator has none; a working life needs it (PATCH the operator)"
-                    .into(),
-        });
-    };
-    let plan = WorkingLifePlan::new(
-        birth_year,
-        p.exposure_start_year,
-        Some(p.retirement_age),
-        Some(f64::from(p.days_per_year)),
-    )
-    .map_err(working_life_error)?;
+    let operator = load_operator(&ctx, &tenant, &id).await?;
     let today = Utc::now().date_naive();
-    let days = days_of(&ctx, &tenant, &operator, None, Some(today)).await?;
-    let recorded = days
-        .iter()
-        .filter_map(|(date, d)| d.s_ed_mpa.map(|s| RecordedDay::new(*date, s)))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(working_life_error)?;
-    let recorded = RecordedDays::new(recorded).map_err(working_life_error)?;
-    Ok(Json(
-        working_life(&plan, &recorded, today).map_err(working_life_error)?,
-    ))
+    let days = operator_days(&*ctx.store, &tenant, &operator, None, Some(today)).await?;
+    Ok(Json(working_life_of(&operator, &days, today)?))
 }

@@ -447,15 +447,25 @@ pub async fn list_recordings(
     Ok(Json(Page { items, next_cursor }))
 }
 
-/// Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them).
+/// Whether a delete takes the recording's assessments with it.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct DeleteRecordingQuery {
+    /// Also delete its assessments (results, series); refused while one is queued or running.
+    #[serde(default)]
+    pub cascade: bool,
+}
+
+/// Delete a recording. Refused with 409 while assessments refer to it, unless `cascade=true`; the
+/// operator's days no longer count it.
 #[utoipa::path(
     delete, path = "/api/v1/recordings/{id}", tag = "recordings",
-    params(("id" = String, Path, description = "Recording id")),
+    params(("id" = String, Path, description = "Recording id"), DeleteRecordingQuery),
     responses(
         (status = 204, description = "Deleted"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
-        (status = 409, description = "Assessments refer to the recording", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "Assessments refer to the recording (`recording_in_use`), or with `cascade` one is queued or running (`recording_busy`)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -463,14 +473,16 @@ pub async fn delete_recording(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
+    Query(q): Query<DeleteRecordingQuery>,
 ) -> Result<StatusCode, ApiError> {
     match ctx
         .store
-        .delete_recording(&tenant, &recording_id(&id)?)
+        .delete_recording(&tenant, &recording_id(&id)?, q.cascade)
         .await?
     {
         Deleted::Yes => Ok(StatusCode::NO_CONTENT),
         Deleted::NotFound => Err(ApiError::NotFound(Missing::Recording)),
         Deleted::InUse(n) => Err(ApiError::RecordingInUse { n }),
+        Deleted::Busy(n) => Err(ApiError::RecordingBusy { n }),
     }
 }

@@ -3,6 +3,7 @@
 //! naming an unknown one creates it ([`OperatorRows::ensure_operator`]).
 
 use super::postgres::PgDb;
+use super::recordings::RECORDING_CASCADE;
 use super::sqlite::SqliteDb;
 use super::{Store, StoreError, now};
 use crate::ids::{AssessmentId, OperatorId, RecordingId};
@@ -164,13 +165,23 @@ pub trait OperatorRows {
     async fn operator(&self, tenant: &str, id: &OperatorId)
     -> Result<Option<Operator>, StoreError>;
 
-    /// One page of a tenant's operators, newest first (ids before `before`), plus whether more follow.
+    /// One page of a tenant's operators, newest first (ids before `before`), plus whether more follow;
+    /// with `vehicle_id`, only operators with a recording carrying that machine label.
     async fn list_operators(
         &self,
         tenant: &str,
         before: Option<&OperatorId>,
         limit: u32,
+        vehicle_id: Option<&str>,
     ) -> Result<(Vec<Operator>, bool), StoreError>;
+
+    /// Every operator of the tenant (with `vehicle_id`, as in [`Self::list_operators`]), newest first: the
+    /// risk ranking orders them all.
+    async fn all_operators(
+        &self,
+        tenant: &str,
+        vehicle_id: Option<&str>,
+    ) -> Result<Vec<Operator>, StoreError>;
 
     /// Replaces the profile; `None` when the tenant has no such operator.
     async fn update_operator(
@@ -203,6 +214,42 @@ pub trait OperatorRows {
         tenant: &str,
         external_id: &str,
     ) -> Result<Vec<ActivityRow>, StoreError>;
+
+    /// [`Self::operator_activities`] of every operator of the tenant at once, as (external_id, row).
+    async fn tenant_activities(
+        &self,
+        tenant: &str,
+    ) -> Result<Vec<(String, ActivityRow)>, StoreError>;
+}
+
+/// Operators with a recording labelled with machine `$n` (or all when it is NULL).
+fn vehicle_filter(param: u8) -> String {
+    format!(
+        "(${param} IS NULL OR EXISTS (SELECT 1 FROM recordings r WHERE r.tenant = operators.tenant \
+         AND r.operator_id = operators.external_id AND r.vehicle_id = ${param}))"
+    )
+}
+
+const ACTIVITIES_SQL: &str = "SELECT rec.operator_id, rec.id, rec.measured_at, a.id, res.report \
+     FROM recordings rec \
+     JOIN assessments a ON a.recording_id = rec.id \
+     JOIN jobs j ON j.assessment_id = a.id \
+     JOIN assessment_results res ON res.assessment_id = a.id \
+     WHERE rec.tenant = $1 AND j.status = 'done'";
+
+type ActivityTuple = (String, RecordingId, Option<String>, AssessmentId, String);
+
+fn activity_row(t: ActivityTuple) -> (String, ActivityRow) {
+    let (operator, recording_id, measured_at, assessment_id, report) = t;
+    (
+        operator,
+        ActivityRow {
+            recording_id,
+            measured_at,
+            assessment_id,
+            report,
+        },
+    )
 }
 
 macro_rules! operator_rows {
@@ -271,15 +318,18 @@ macro_rules! operator_rows {
                 tenant: &str,
                 before: Option<&OperatorId>,
                 limit: u32,
+                vehicle_id: Option<&str>,
             ) -> Result<(Vec<Operator>, bool), StoreError> {
                 let limit = limit.clamp(1, 500);
                 let rows: Vec<Row> = sqlx::query_as(sqlx::AssertSqlSafe(format!(
                     "SELECT {COLUMNS} FROM operators WHERE tenant = $1 AND ($2 IS NULL OR id < $2) \
-                     ORDER BY id DESC LIMIT $3"
+                     AND {} ORDER BY id DESC LIMIT $3",
+                    vehicle_filter(4)
                 )))
                 .bind(tenant)
                 .bind(before)
                 .bind(i64::from(limit) + 1)
+                .bind(vehicle_id)
                 .fetch_all(&self.pool)
                 .await?;
                 let more = rows.len() > limit as usize;
@@ -289,6 +339,22 @@ macro_rules! operator_rows {
                     .map(Operator::try_from)
                     .collect::<Result<_, _>>()?;
                 Ok((items, more))
+            }
+
+            async fn all_operators(
+                &self,
+                tenant: &str,
+                vehicle_id: Option<&str>,
+            ) -> Result<Vec<Operator>, StoreError> {
+                let rows: Vec<Row> = sqlx::query_as(sqlx::AssertSqlSafe(format!(
+                    "SELECT {COLUMNS} FROM operators WHERE tenant = $1 AND {} ORDER BY id DESC",
+                    vehicle_filter(2)
+                )))
+                .bind(tenant)
+                .bind(vehicle_id)
+                .fetch_all(&self.pool)
+                .await?;
+                rows.into_iter().map(Operator::try_from).collect()
             }
 
             async fn update_operator(
@@ -350,18 +416,7 @@ macro_rules! operator_rows {
                     return Ok(OperatorDeleted::HasRecordings(recordings.len() as i64));
                 }
                 for rec in &recordings {
-                    for sql in [
-                        "DELETE FROM assessment_series WHERE assessment_id IN \
-                         (SELECT id FROM assessments WHERE recording_id = $1)",
-                        "DELETE FROM assessment_results WHERE assessment_id IN \
-                         (SELECT id FROM assessments WHERE recording_id = $1)",
-                        "DELETE FROM jobs WHERE assessment_id IN \
-                         (SELECT id FROM assessments WHERE recording_id = $1)",
-                        "DELETE FROM assessments WHERE recording_id = $1",
-                        "DELETE FROM idempotency_keys WHERE recording_id = $1",
-                        "DELETE FROM recording_chunks WHERE recording_id = $1",
-                        "DELETE FROM recordings WHERE id = $1",
-                    ] {
+                    for sql in RECORDING_CASCADE {
                         sqlx::query(sql).bind(rec).execute(&mut *tx).await?;
                     }
                 }
@@ -402,27 +457,28 @@ macro_rules! operator_rows {
                 tenant: &str,
                 external_id: &str,
             ) -> Result<Vec<ActivityRow>, StoreError> {
-                let rows: Vec<(RecordingId, Option<String>, AssessmentId, String)> = sqlx::query_as(
-                    "SELECT rec.id, rec.measured_at, a.id, res.report FROM recordings rec \
-                     JOIN assessments a ON a.recording_id = rec.id \
-                     JOIN jobs j ON j.assessment_id = a.id \
-                     JOIN assessment_results res ON res.assessment_id = a.id \
-                     WHERE rec.tenant = $1 AND rec.operator_id = $2 AND j.status = 'done' \
-                     ORDER BY rec.id, a.id DESC",
-                )
+                let rows: Vec<ActivityTuple> = sqlx::query_as(sqlx::AssertSqlSafe(format!(
+                    "{ACTIVITIES_SQL} AND rec.operator_id = $2 ORDER BY rec.id, a.id DESC"
+                )))
                 .bind(tenant)
                 .bind(external_id)
                 .fetch_all(&self.pool)
                 .await?;
-                Ok(rows
-                    .into_iter()
-                    .map(|(recording_id, measured_at, assessment_id, report)| ActivityRow {
-                        recording_id,
-                        measured_at,
-                        assessment_id,
-                        report,
-                    })
-                    .collect())
+                Ok(rows.into_iter().map(|t| activity_row(t).1).collect())
+            }
+
+            async fn tenant_activities(
+                &self,
+                tenant: &str,
+            ) -> Result<Vec<(String, ActivityRow)>, StoreError> {
+                let rows: Vec<ActivityTuple> = sqlx::query_as(sqlx::AssertSqlSafe(format!(
+                    "{ACTIVITIES_SQL} AND rec.operator_id IS NOT NULL \
+                     ORDER BY rec.operator_id, rec.id, a.id DESC"
+                )))
+                .bind(tenant)
+                .fetch_all(&self.pool)
+                .await?;
+                Ok(rows.into_iter().map(activity_row).collect())
             }
         }
     };

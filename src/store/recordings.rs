@@ -149,9 +149,25 @@ pub struct RecordingFilter {
 pub enum Deleted {
     Yes,
     NotFound,
-    /// `n` assessments refer to it.
+    /// `n` assessments refer to it and no cascade was asked.
     InUse(i64),
+    /// `n` of its assessments are queued or running: a cascade waits until they finish.
+    Busy(i64),
 }
+
+/// Deletes one recording (`$1`) and everything derived from it, in the caller's transaction: its
+/// assessments with their jobs, results and series, its idempotency keys and chunk references.
+pub(super) const RECORDING_CASCADE: [&str; 7] = [
+    "DELETE FROM assessment_series WHERE assessment_id IN \
+     (SELECT id FROM assessments WHERE recording_id = $1)",
+    "DELETE FROM assessment_results WHERE assessment_id IN \
+     (SELECT id FROM assessments WHERE recording_id = $1)",
+    "DELETE FROM jobs WHERE assessment_id IN (SELECT id FROM assessments WHERE recording_id = $1)",
+    "DELETE FROM assessments WHERE recording_id = $1",
+    "DELETE FROM idempotency_keys WHERE recording_id = $1",
+    "DELETE FROM recording_chunks WHERE recording_id = $1",
+    "DELETE FROM recordings WHERE id = $1",
+];
 
 fn chunk_ref(
     id: &RecordingId,
@@ -204,10 +220,12 @@ pub trait RecordingRows {
     ) -> Result<(Vec<RecordingMeta>, bool), StoreError>;
 
     /// Deletes a recording's row and chunk references, unless assessments refer to it.
+    /// With `cascade`, its assessments go too (unless one is queued or running).
     async fn delete_recording_row(
         &self,
         tenant: &str,
         id: &RecordingId,
+        cascade: bool,
     ) -> Result<Deleted, StoreError>;
 
     /// Any tenant's recording with its chunk references (a job row already names it).
@@ -389,29 +407,38 @@ macro_rules! recording_rows {
                 &self,
                 tenant: &str,
                 id: &RecordingId,
+                cascade: bool,
             ) -> Result<Deleted, StoreError> {
                 let mut tx = self.begin_write().await?;
-                let n: i64 = sqlx::query_scalar(
-                    "SELECT COUNT(*) FROM assessments WHERE tenant = $1 AND recording_id = $2",
+                let (n, busy): (i64, i64) = sqlx::query_as(
+                    "SELECT COUNT(*), COALESCE(SUM(CASE WHEN j.status IN ('queued', 'running') \
+                     THEN 1 ELSE 0 END), 0) FROM assessments a LEFT JOIN jobs j ON j.assessment_id = a.id \
+                     WHERE a.tenant = $1 AND a.recording_id = $2",
                 )
                 .bind(tenant)
                 .bind(id)
                 .fetch_one(&mut *tx)
                 .await?;
-                if n > 0 {
+                if n > 0 && !cascade {
                     return Ok(Deleted::InUse(n));
                 }
-                let done = sqlx::query("DELETE FROM recordings WHERE tenant = $1 AND id = $2")
-                    .bind(tenant)
-                    .bind(id)
-                    .execute(&mut *tx)
-                    .await?;
+                if busy > 0 {
+                    return Ok(Deleted::Busy(busy));
+                }
+                let exists: Option<i64> =
+                    sqlx::query_scalar("SELECT 1 FROM recordings WHERE tenant = $1 AND id = $2")
+                        .bind(tenant)
+                        .bind(id)
+                        .fetch_optional(&mut *tx)
+                        .await?;
+                if exists.is_none() {
+                    return Ok(Deleted::NotFound);
+                }
+                for sql in RECORDING_CASCADE {
+                    sqlx::query(sql).bind(id).execute(&mut *tx).await?;
+                }
                 tx.commit().await?;
-                Ok(if done.rows_affected() == 1 {
-                    Deleted::Yes
-                } else {
-                    Deleted::NotFound
-                })
+                Ok(Deleted::Yes)
             }
 
             async fn recording_with_chunks(
@@ -508,13 +535,15 @@ impl Store {
         Ok((recording, meta))
     }
 
-    /// Deletes the row, then the samples (a blob left by a failed delete is swept later).
+    /// Deletes the row (with `cascade` its assessments too), then the samples (a blob left by a failed
+    /// delete is swept later).
     pub async fn delete_recording(
         &self,
         tenant: &str,
         id: &RecordingId,
+        cascade: bool,
     ) -> Result<Deleted, StoreError> {
-        let deleted = self.delete_recording_row(tenant, id).await?;
+        let deleted = self.delete_recording_row(tenant, id, cascade).await?;
         if deleted == Deleted::Yes {
             self.delete_blob(id).await;
         }

@@ -21,7 +21,7 @@ fn option_sets() -> [OptionSet; 2] {
         // Every option away from its default (compression-only contact runs RK4 whatever the integrator).
         OptionSet {
             body: serde_json::json!({
-                "exposure": {"daily_exposure_h": 6, "days_per_year": 220, "age_start_years": 25, "exposure_years": 30},
+                "exposure": {"daily_exposure_h": 6, "activity": "grader, quarry B", "days_per_year": 220, "age_start_years": 25, "exposure_years": 30},
                 "subject": {"age_years": 50, "body_mass_kg": 82, "sex": "female"},
                 "options": {"gravity_removal": "none", "integrator": "exact", "seat_contact": "compression-only",
                             "mass_scaling": "masses-only", "limits": "de"}
@@ -29,6 +29,8 @@ fn option_sets() -> [OptionSet; 2] {
             flags: &[
                 "--daily-exposure-h",
                 "6",
+                "--activity",
+                "grader, quarry B",
                 "--days-per-year",
                 "220",
                 "--age-start",

@@ -22,15 +22,31 @@ fn f(v: &Value) -> f64 {
 /// Uploads a recording of `operator` measured at `measured_at`, assesses it for `hours` and returns the done
 /// assessment.
 async fn recorded_activity(app: &TestApp, operator: &str, measured_at: &str, hours: f64) -> Value {
+    labelled_activity(app, operator, measured_at, hours, None, "").await
+}
+
+/// [`recorded_activity`] with an `exposure.activity` label and more upload query (`&vehicle_id=…`).
+async fn labelled_activity(
+    app: &TestApp,
+    operator: &str,
+    measured_at: &str,
+    hours: f64,
+    activity: Option<&str>,
+    query: &str,
+) -> Value {
     let id = app
         .upload_ok(
             json_recording(4000, 400.0),
             "application/json",
-            &format!("?operator_id={operator}&measured_at={measured_at}"),
+            &format!("?operator_id={operator}&measured_at={measured_at}{query}"),
         )
         .await;
+    let mut exposure = json!({"daily_exposure_h": hours});
+    if let Some(label) = activity {
+        exposure["activity"] = json!(label);
+    }
     let r = app
-        .assess(json!({"recording_id": id, "exposure": {"daily_exposure_h": hours}}))
+        .assess(json!({"recording_id": id, "exposure": exposure}))
         .await;
     assert_eq!(r.status(), 202);
     let queued: Value = r.json().await.unwrap();
@@ -217,7 +233,15 @@ async fn operator_crud_validation_and_tenant_isolation() {
 #[tokio::test]
 async fn a_day_combines_its_activities_by_the_formulas() {
     let app = spawn_app().await;
-    let a = recorded_activity(&app, "new-op", "2026-03-02T08:00:00Z", 3.0).await;
+    let a = labelled_activity(
+        &app,
+        "new-op",
+        "2026-03-02T08:00:00Z",
+        3.0,
+        Some("wheel loader, pit 2"),
+        "",
+    )
+    .await;
     // An upload naming an unknown operator created it.
     let operator = operator_by_external_id(&app, "new-op").await;
     let path = format!("/api/v1/operators/{}", operator["id"].as_str().unwrap());
@@ -269,6 +293,24 @@ async fn a_day_combines_its_activities_by_the_formulas() {
     assert!(day["eu_2002_44"]["a8"].is_string());
     let act = &day["activities"][0];
     assert!(act["assessment_id"].is_string() && act["recording_id"].is_string());
+    // The label travels from the request through the report to the day; the unlabelled one has none.
+    assert_eq!(a["report"]["exposure"]["activity"], "wheel loader, pit 2");
+    let labels: Vec<&Value> = day["activities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| &x["activity"])
+        .collect();
+    assert!(
+        labels.contains(&&json!("wheel loader, pit 2")),
+        "{labels:?}"
+    );
+    assert!(labels.contains(&&Value::Null), "{labels:?}");
+    // A label with a control character is refused, naming the field.
+    let refused = app
+        .assess(json!({"recording_id": a["recording_id"], "exposure": {"activity": "a\u{7}b"}}))
+        .await;
+    assert_eq!(problem(refused, 422).await["field"], "exposure.activity");
 
     // The CSV: one row per day, the same numbers.
     let csv = app
@@ -295,13 +337,53 @@ async fn a_day_combines_its_activities_by_the_formulas() {
     assert!(lines[2].starts_with("2026-03-05,1,"));
 
     // A third activity that day changes it (days are computed, never stale).
-    recorded_activity(&app, "new-op", "2026-03-02T18:00:00Z", 1.0).await;
+    let third = recorded_activity(&app, "new-op", "2026-03-02T18:00:00Z", 1.0).await;
     let again = app
         .get_json(&format!("{path}/days?from=2026-03-02&to=2026-03-02"))
         .await;
     assert_eq!(again[0]["activities"].as_array().unwrap().len(), 3);
     close(f(&again[0]["duration_h"]), 8.0, "duration with three");
     assert!(f(&again[0]["a8_ms2"]) > a8_max);
+
+    // Deleting that recording gives the day back its two activities and their figures. A plain delete is
+    // refused while its assessment exists; the cascade takes the assessment along.
+    let rec_path = format!(
+        "/api/v1/recordings/{}",
+        third["recording_id"].as_str().unwrap()
+    );
+    let plain = app
+        .client
+        .delete(app.url(&rec_path))
+        .bearer_auth(&app.api_key)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(problem(plain, 409).await["code"], "recording_in_use");
+    let cascaded = app
+        .client
+        .delete(app.url(&format!("{rec_path}?cascade=true")))
+        .bearer_auth(&app.api_key)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(cascaded.status(), 204);
+    let after = app
+        .get_json(&format!("{path}/days?from=2026-03-02&to=2026-03-02"))
+        .await;
+    assert_eq!(after[0]["activities"].as_array().unwrap().len(), 2);
+    close(f(&after[0]["duration_h"]), 7.0, "duration after the delete");
+    close(f(&after[0]["a8_ms2"]), a8_max, "A(8) after the delete");
+    problem(
+        app.get(&format!(
+            "/api/v1/assessments/{}",
+            third["id"].as_str().unwrap()
+        ))
+        .send()
+        .await
+        .unwrap(),
+        404,
+    )
+    .await;
 
     // A bad date is a 400 naming it.
     let bad = app
@@ -404,5 +486,140 @@ async fn more_than_24_hours_in_a_day_is_refused_and_deletes_cascade() {
         .await;
     assert_eq!(assessments["items"].as_array().unwrap().len(), 0);
     problem(app.get(&path).send().await.unwrap(), 404).await;
+    app.stop().await;
+}
+
+/// `days` before today (UTC) at 08:00 as an RFC 3339 query value.
+fn days_ago(days: i64) -> String {
+    let date = chrono::Utc::now().date_naive() - chrono::Duration::days(days);
+    format!("{date}T08:00:00Z")
+}
+
+#[tokio::test]
+async fn the_fleet_ranks_operators_by_risk_with_their_last_30_days() {
+    let app = spawn_app().await;
+    // "heavy" drives 8 h today and 6 h 40 days ago (outside the window), on truck-7; "light" 1 h today;
+    // "unknown" has no birth year, so no R.
+    let heavy_today = labelled_activity(
+        &app,
+        "heavy",
+        &days_ago(0),
+        8.0,
+        None,
+        "&vehicle_id=truck-7",
+    )
+    .await;
+    labelled_activity(
+        &app,
+        "heavy",
+        &days_ago(40),
+        6.0,
+        None,
+        "&vehicle_id=truck-7",
+    )
+    .await;
+    let light_today = recorded_activity(&app, "light", &days_ago(1), 1.0).await;
+    recorded_activity(&app, "unknown", &days_ago(2), 4.0).await;
+    for name in ["heavy", "light"] {
+        let o = operator_by_external_id(&app, name).await;
+        let r = app
+            .client
+            .patch(app.url(&format!("/api/v1/operators/{}", o["id"].as_str().unwrap())))
+            .bearer_auth(&app.api_key)
+            .json(&json!({"birth_year": 1985, "exposure_start_year": 2010}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200);
+    }
+
+    let ranked = app.get_json("/api/v1/operators?sort=risk").await;
+    let names: Vec<&str> = ranked["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["external_id"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["heavy", "light", "unknown"], "{ranked}");
+    assert!(ranked["next_cursor"].is_null());
+
+    let heavy = &ranked["items"][0];
+    let last30 = &heavy["last_30_days"];
+    // One day in the window (the other is 40 days old): its figures are that day's own.
+    assert_eq!(last30["days"], 1, "{heavy}");
+    let report = &heavy_today["report"];
+    close(
+        f(&last30["max_a8_ms2"]),
+        f(&report["iso2631_1"]["a8_ms2"]),
+        "max A(8)",
+    );
+    close(
+        f(&last30["max_vdv_ms175"]),
+        f(&report["iso2631_1"]["vdv_daily_ms175"]),
+        "max VDV",
+    );
+    // S̄ of one day is its S_ed.
+    close(
+        f(&last30["s_ed_mpa"]),
+        f(&report["iso2631_5"]["s_ed_mpa"]),
+        "S_ed",
+    );
+    // R at retirement is the working life's.
+    let wl = app
+        .get_json(&format!(
+            "/api/v1/operators/{}/working-life",
+            heavy["id"].as_str().unwrap()
+        ))
+        .await;
+    close(
+        f(&heavy["r_at_retirement"]),
+        f(&wl["r_at_retirement"]),
+        "R at retirement",
+    );
+    assert_eq!(heavy["r_risk"], wl["r_risk"]);
+    let light = &ranked["items"][1];
+    close(
+        f(&light["last_30_days"]["max_a8_ms2"]),
+        f(&light_today["report"]["iso2631_1"]["a8_ms2"]),
+        "light A(8)",
+    );
+    assert!(f(&light["r_at_retirement"]) < f(&heavy["r_at_retirement"]));
+    let unknown = &ranked["items"][2];
+    assert!(unknown["r_at_retirement"].is_null());
+    assert_eq!(unknown["last_30_days"]["days"], 1);
+
+    // Paging through the ranking one at a time gives the same order.
+    let mut paged = Vec::new();
+    let mut next = Some(String::new());
+    while let Some(cursor) = next {
+        let q = if cursor.is_empty() {
+            String::new()
+        } else {
+            format!("&cursor={cursor}")
+        };
+        let page = app
+            .get_json(&format!("/api/v1/operators?sort=risk&limit=1{q}"))
+            .await;
+        paged.push(page["items"][0]["external_id"].as_str().unwrap().to_owned());
+        next = page["next_cursor"].as_str().map(str::to_owned);
+    }
+    assert_eq!(paged, ["heavy", "light", "unknown"]);
+
+    // The machine filter, in both orders.
+    for sort in ["risk", "newest"] {
+        let on_truck = app
+            .get_json(&format!("/api/v1/operators?sort={sort}&vehicle_id=truck-7"))
+            .await;
+        let names: Vec<&str> = on_truck["items"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|o| o["external_id"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, ["heavy"], "{sort}");
+    }
+    // A cursor of the other order is a 400 naming it.
+    let bad = app.get("/api/v1/operators?cursor=3").send().await.unwrap();
+    assert_eq!(problem(bad, 400).await["field"], "cursor");
     app.stop().await;
 }

@@ -320,6 +320,12 @@ async function main() {
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
     await page.getByLabel("Operator").fill("op-browser-test");
     await page.getByLabel("Vehicle").fill("wheel-loader-7");
+    // Today 08:00 (local time): the operator's day, inside the fleet's last 30 days.
+    const today = new Date();
+    const localDay = `${today.getFullYear()}-${String(today.getMonth() + 1).padStart(2, "0")}-${String(today.getDate()).padStart(2, "0")}`;
+    await page.getByLabel("Measured at").fill(`${localDay}T08:00`);
+    await page.getByLabel("Daily exposure (hours)").fill("3");
+    await page.getByLabel("Activity", { exact: true }).fill("wheel loader");
     await page.getByRole("button", { name: "Upload and assess" }).click();
     await page.waitForFunction(() => document.body.dataset.resultReady, null, { timeout: RESULT_TIMEOUT_MS });
     const id = await page.evaluate(() => document.body.dataset.resultReady);
@@ -484,7 +490,79 @@ async function main() {
     await page.locator(`#list-table tbody tr[data-id="${newest}"]`).waitFor({ state: "visible", timeout: 10_000 });
     check(true, "“Newer” goes back to the first page");
 
-    check(axeViews.length >= 14, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
+    // 12. The operator's day: a second activity of op-browser-test that day, sent over the API; the
+    // fleet page ranks the operators as the API does, and the operator page shows the API's day.
+    check(sentBodies[0]?.exposure?.activity === "wheel loader" && sentBodies[0]?.exposure?.daily_exposure_h === 3, `the form sent the activity and its duration: ${JSON.stringify(sentBodies[0]?.exposure)}`);
+    const firstRecording = await (await api(`/api/v1/recordings/${encodeURIComponent(assessment.recording_id)}`)).json();
+    const second = new FormData();
+    second.append("metadata", new Blob([JSON.stringify({ operator_id: "op-browser-test", vehicle_id: "haul-truck-2", measured_at: firstRecording.measured_at })], { type: "application/json" }));
+    second.append("file", new Blob([await readFile(examplePath)], { type: "text/csv" }), "second.csv");
+    const secondRecording = await (await fetch(new URL("/api/v1/recordings", baseUrl), { method: "POST", headers: { Authorization: `Bearer ${apiKey}` }, body: second })).json();
+    const secondQueued = await (await fetch(new URL("/api/v1/assessments", baseUrl), {
+      method: "POST",
+      headers: { Authorization: `Bearer ${apiKey}`, "Content-Type": "application/json" },
+      body: JSON.stringify({ recording_id: secondRecording.id, exposure: { daily_exposure_h: 4, activity: "haul truck" } }),
+    })).json();
+    for (let waited = 0; ; waited += 250) {
+      const state = await (await api(`/api/v1/assessments/${secondQueued.id}`)).json();
+      if (state.status === "done") break;
+      if (state.status === "failed" || waited > RESULT_TIMEOUT_MS) throw new Error(`the second activity's assessment: ${JSON.stringify(state)}`);
+      await new Promise((resolve) => setTimeout(resolve, 250));
+    }
+    const operators = (await (await api("/api/v1/operators?sort=risk&limit=20")).json()).items;
+    const me = operators.find((o) => o.external_id === "op-browser-test");
+    const patched = await fetch(new URL(`/api/v1/operators/${me.id}`, baseUrl), {
+      method: "PATCH",
+      headers: { Authorization: `Bearer ${apiKey}`, "Content-Type": "application/json" },
+      body: JSON.stringify({ birth_year: 1980, exposure_start_year: 2005, display_name: "Browser Test" }),
+    });
+    check(patched.status === 200, `the operator takes a birth year (HTTP ${patched.status})`);
+    const ranked = (await (await api("/api/v1/operators?sort=risk&limit=20")).json()).items;
+    await page.locator("#account").getByRole("link", { name: "Operators" }).click();
+    await page.locator(`#fleet-table tbody tr[data-id="${me.id}"]`).waitFor({ state: "visible", timeout: 10_000 });
+    const fleetIds = await page.locator("#fleet-table tbody tr").evaluateAll((rows) => rows.map((row) => row.dataset.id));
+    check(JSON.stringify(fleetIds) === JSON.stringify(ranked.map((o) => o.id)), `the fleet page ranks the operators as the API's sort=risk: ${ranked.map((o) => o.external_id).join(", ")}`);
+    const meRanked = ranked.find((o) => o.id === me.id);
+    const fleetCells = await page.locator(`#fleet-table tbody tr[data-id="${me.id}"] td`).allInnerTexts();
+    check(fleetCells[0].includes("Browser Test") && Number(fleetCells[1]) === meRanked.last_30_days.days, `the fleet row names the operator and its ${meRanked.last_30_days.days} day(s): ${fleetCells.join(" | ")}`);
+    check(sameToThreeFigures(fleetCells[2].split(" ")[0], meRanked.last_30_days.max_a8_ms2), `the fleet row's highest A(8) ${fleetCells[2]} is the API's ${meRanked.last_30_days.max_a8_ms2}`);
+    check(sameToThreeFigures(fleetCells[5].split(" ")[0], meRanked.r_at_retirement), `the fleet row's R at retirement ${fleetCells[5]} is the API's ${meRanked.r_at_retirement}`);
+    await axeCheck(page, "the fleet page");
+    await page.screenshot({ path: path.join(artifacts, "dashboard-fleet-desktop.png"), fullPage: true });
+
+    await page.locator(`#fleet-table tbody tr[data-id="${me.id}"] a`).click();
+    await page.waitForFunction((want) => document.body.dataset.operatorReady === want, me.id, { timeout: 20_000 });
+    const days = await (await api(`/api/v1/operators/${me.id}/days`)).json();
+    const day = days.find((d) => d.activities.some((a) => a.assessment_id === id));
+    check(day && day.activities.length === 2, `the API combines the two activities into one day (${day?.date}: ${day?.activities.length})`);
+    const dayRow = page.locator(`#operator-days-table tbody tr[data-date="${day.date}"]`);
+    const dayCells = await dayRow.locator("td").allInnerTexts();
+    check(dayCells[1].includes("wheel loader") && dayCells[1].includes("haul truck"), `the day lists both activities by label: ${dayCells[1].replace(/\s+/g, " ")}`);
+    check(sameToThreeFigures(dayCells[2], day.duration_h) && sameToThreeFigures(dayCells[3].split(" ")[0], day.a8_ms2) && sameToThreeFigures(dayCells[4].split(" ")[0], day.vdv_ms175) && sameToThreeFigures(dayCells[5], day.s_ed_mpa),
+      `the day row shows the API's ${day.duration_h} h, A(8) ${day.a8_ms2}, VDV ${day.vdv_ms175}, S_ed ${day.s_ed_mpa}: ${dayCells.slice(2).join(" | ")}`);
+    const links = await dayRow.locator("a").evaluateAll((as) => as.map((a) => a.getAttribute("href")));
+    check(links.includes(`#/assessments/${encodeURIComponent(id)}`) && links.includes(`#/assessments/${encodeURIComponent(secondQueued.id)}`), `each activity links to its assessment: ${links.join(", ")}`);
+    const life = await (await api(`/api/v1/operators/${me.id}/working-life`)).json();
+    const rCard = await page.locator('#operator-cards [data-card="r_retirement"]').getAttribute("data-value");
+    check(Number(rCard) === life.r_at_retirement, `the R at retirement card holds the working life's ${life.r_at_retirement} (page: ${rCard})`);
+    for (const [selector, name] of [["#operator-days-plot", "days"], ["#operator-life-plot", "working-life"]]) {
+      const served = await (await api(`/api/v1/operators/${me.id}/plots/${name}.svg`)).text();
+      const servedShapes = (served.match(/<(path|polyline|polygon|line|rect|circle)\b/g) || []).length;
+      const shapes = await page.locator(selector).evaluate((el) => el.querySelectorAll("svg path, svg polyline, svg polygon, svg line, svg rect, svg circle").length);
+      check(shapes > 0 && shapes === servedShapes, `the operator's ${name} plot is the server's SVG (${servedShapes} shapes; page: ${shapes})`);
+    }
+    const bars = (await (await api(`/api/v1/operators/${me.id}/plots/days.svg`)).text()).match(/<rect\b/g)?.length ?? 0;
+    check(bars >= 2 * days.length, `the days plot has a bar per day for A(8) and for VDV (${bars} rects for ${days.length} day(s))`);
+    await axeCheck(page, "the operator page");
+    await page.screenshot({ path: path.join(artifacts, "dashboard-operator-desktop.png"), fullPage: true });
+    await page.setViewportSize({ width: 390, height: 844 });
+    await page.waitForTimeout(200);
+    const operatorOverflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+    check(operatorOverflow <= 0, `at 390 px the operator page does not scroll sideways (overflow ${operatorOverflow} px)`);
+    await axeCheck(page, "the operator page, 390 px wide");
+    await page.setViewportSize({ width: 1280, height: 900 });
+
+    check(axeViews.length >= 17, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
     check(pageErrors.length === 0, `no script errors in the page${pageErrors.length ? `: ${pageErrors.join(" | ")}` : ""}`);
     check(outsideRequests.length === 0, `nothing fetched from outside the server${outsideRequests.length ? `: ${outsideRequests.join(", ")}` : ""}`);
     await context.close();
