@@ -318,7 +318,7 @@ async function main() {
 
     // 3. The example recording: upload, follow the job, land on the result.
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
-    await page.getByLabel("Operator").fill("op-browser-test");
+    await page.locator("#view-new #operator").fill("op-browser-test");
     await page.getByLabel("Vehicle").fill("wheel-loader-7");
     // Today 08:00 (local time): the operator's day, inside the fleet's last 30 days.
     const today = new Date();
@@ -387,7 +387,7 @@ async function main() {
     await page.locator("#account").getByRole("link", { name: "New assessment" }).click();
     await page.locator("#view-new").waitFor({ state: "visible" });
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
-    await page.getByLabel("Operator").fill("op-options-test");
+    await page.locator("#view-new #operator").fill("op-options-test");
     await page.getByLabel("Vehicle").fill("wheel-loader-7");
     // Off the parameter set's nominal 75 kg, so that masses-only scaling changes the spine figures.
     await page.getByLabel("Body mass (kg)").fill("90");
@@ -525,23 +525,26 @@ async function main() {
     const meRanked = ranked.find((o) => o.id === me.id);
     const fleetCells = await page.locator(`#fleet-table tbody tr[data-id="${me.id}"] td`).allInnerTexts();
     check(fleetCells[0].includes("Browser Test") && Number(fleetCells[1]) === meRanked.last_30_days.days, `the fleet row names the operator and its ${meRanked.last_30_days.days} day(s): ${fleetCells.join(" | ")}`);
-    check(sameToThreeFigures(fleetCells[2].split(" ")[0], meRanked.last_30_days.max_a8_ms2), `the fleet row's highest A(8) ${fleetCells[2]} is the API's ${meRanked.last_30_days.max_a8_ms2}`);
-    check(sameToThreeFigures(fleetCells[5].split(" ")[0], meRanked.r_at_retirement), `the fleet row's R at retirement ${fleetCells[5]} is the API's ${meRanked.r_at_retirement}`);
+    check(sameToThreeFigures(fleetCells[2].split(/\s/)[0], meRanked.last_30_days.max_a8_ms2), `the fleet row's highest A(8) ${fleetCells[2]} is the API's ${meRanked.last_30_days.max_a8_ms2}`);
+    check(sameToThreeFigures(fleetCells[5].split(/\s/)[0], meRanked.r_at_retirement), `the fleet row's R at retirement ${fleetCells[5]} is the API's ${meRanked.r_at_retirement}`);
     await axeCheck(page, "the fleet page");
     await page.screenshot({ path: path.join(artifacts, "dashboard-fleet-desktop.png"), fullPage: true });
 
     await page.locator(`#fleet-table tbody tr[data-id="${me.id}"] a`).click();
     await page.waitForFunction((want) => document.body.dataset.operatorReady === want, me.id, { timeout: 20_000 });
     const days = await (await api(`/api/v1/operators/${me.id}/days`)).json();
-    const day = days.find((d) => d.activities.some((a) => a.assessment_id === id));
+    // The day's activities are each recording's latest done assessment (step 11 added more of the first).
+    const day = days.find((d) => d.activities.some((a) => a.recording_id === assessment.recording_id));
     check(day && day.activities.length === 2, `the API combines the two activities into one day (${day?.date}: ${day?.activities.length})`);
     const dayRow = page.locator(`#operator-days-table tbody tr[data-date="${day.date}"]`);
     const dayCells = await dayRow.locator("td").allInnerTexts();
-    check(dayCells[1].includes("wheel loader") && dayCells[1].includes("haul truck"), `the day lists both activities by label: ${dayCells[1].replace(/\s+/g, " ")}`);
-    check(sameToThreeFigures(dayCells[2], day.duration_h) && sameToThreeFigures(dayCells[3].split(" ")[0], day.a8_ms2) && sameToThreeFigures(dayCells[4].split(" ")[0], day.vdv_ms175) && sameToThreeFigures(dayCells[5], day.s_ed_mpa),
+    const labels = day.activities.map((a) => a.activity || "unlabelled activity");
+    check(labels.includes("haul truck") && labels.every((label) => dayCells[1].includes(label)), `the day lists its activities by the API's labels (${labels.join(", ")}): ${dayCells[1].replace(/\s+/g, " ")}`);
+    check(sameToThreeFigures(dayCells[2], day.duration_h) && sameToThreeFigures(dayCells[3].split(/\s/)[0], day.a8_ms2) && sameToThreeFigures(dayCells[4].split(/\s/)[0], day.vdv_ms175) && sameToThreeFigures(dayCells[5], day.s_ed_mpa),
       `the day row shows the API's ${day.duration_h} h, A(8) ${day.a8_ms2}, VDV ${day.vdv_ms175}, S_ed ${day.s_ed_mpa}: ${dayCells.slice(2).join(" | ")}`);
     const links = await dayRow.locator("a").evaluateAll((as) => as.map((a) => a.getAttribute("href")));
-    check(links.includes(`#/assessments/${encodeURIComponent(id)}`) && links.includes(`#/assessments/${encodeURIComponent(secondQueued.id)}`), `each activity links to its assessment: ${links.join(", ")}`);
+    const expectedLinks = day.activities.map((a) => `#/assessments/${encodeURIComponent(a.assessment_id)}`);
+    check(JSON.stringify(links) === JSON.stringify(expectedLinks) && links.includes(`#/assessments/${encodeURIComponent(secondQueued.id)}`), `each activity links to its assessment: ${links.join(", ")}`);
     const life = await (await api(`/api/v1/operators/${me.id}/working-life`)).json();
     const rCard = await page.locator('#operator-cards [data-card="r_retirement"]').getAttribute("data-value");
     check(Number(rCard) === life.r_at_retirement, `the R at retirement card holds the working life's ${life.r_at_retirement} (page: ${rCard})`);
