@@ -112,3 +112,115 @@ pub fn by_risk(a: Option<&FleetFigures>, b: Option<&FleetFigures>) -> Ordering {
         .then_with(|| desc(a8(a), a8(b)))
         .then_with(|| desc(vdv(a), vdv(b)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ids::OperatorId;
+    use crate::store::operators::OperatorProfile;
+    use spinedose_core::iso2631_1::Class;
+
+    fn day(date: NaiveDate, a8: f64, vdv: f64, s_ed: f64, a8_class: Class) -> Day {
+        (
+            date,
+            DayView {
+                date: date.to_string(),
+                duration_h: 8.0,
+                activities: Vec::new(),
+                a8_axes_ms2: None,
+                a8_ms2: Some(a8),
+                a8_axis: None,
+                vdv_axes_ms175: None,
+                vdv_ms175: Some(vdv),
+                vdv_axis: None,
+                hse_points: None,
+                daily_dose_ms2: None,
+                s_ed_mpa: Some(s_ed),
+                eu_2002_44: Some(Eu2002_44 {
+                    a8: a8_class,
+                    vdv: Class::BelowAction,
+                }),
+            },
+        )
+    }
+
+    fn operator(birth_year: Option<i32>) -> Operator {
+        Operator {
+            id: OperatorId::new(),
+            external_id: "op".into(),
+            created_at: crate::timestamp::Timestamp::now(),
+            profile: OperatorProfile {
+                birth_year,
+                exposure_start_year: birth_year.map(|b| b + 25),
+                ..OperatorProfile::default()
+            },
+        }
+    }
+
+    #[test]
+    fn the_window_keeps_30_days_and_takes_the_sixth_power_mean() {
+        let today = NaiveDate::from_ymd_opt(2026, 6, 30).unwrap();
+        let days = [
+            // 30 days before today: outside the window (which starts 29 days before).
+            day(
+                today - Duration::days(30),
+                5.0,
+                50.0,
+                2.0,
+                Class::AboveLimit,
+            ),
+            day(
+                today - Duration::days(29),
+                0.6,
+                12.0,
+                0.4,
+                Class::AboveAction,
+            ),
+            day(today, 0.3, 6.0, 0.2, Class::BelowAction),
+        ];
+        let f = fleet_figures(&operator(Some(1980)), &days, today);
+        let w = &f.last_30_days;
+        assert_eq!((w.days, w.from.as_str()), (2, "2026-06-01"));
+        assert_eq!(w.max_a8_ms2, Some(0.6));
+        assert_eq!(w.max_a8_class, Some(Class::AboveAction));
+        assert_eq!(w.max_vdv_ms175, Some(12.0));
+        assert_eq!(w.max_s_ed_mpa, Some(0.4));
+        let mean = ((0.4_f64.powi(6) + 0.2_f64.powi(6)) / 2.0).powf(1.0 / 6.0);
+        let s = w.s_ed_mpa.unwrap();
+        assert!((s - mean).abs() < 1e-12 * mean, "{s} vs {mean}");
+        assert!(f.r_at_retirement.is_some_and(|r| r > 0.0));
+        // No birth year: no R, the window's figures all the same.
+        let without = fleet_figures(&operator(None), &days, today);
+        assert_eq!(without.r_at_retirement, None);
+        assert_eq!(without.last_30_days, f.last_30_days);
+    }
+
+    #[test]
+    fn risk_orders_by_r_then_a8_with_unknowns_last() {
+        let today = NaiveDate::from_ymd_opt(2026, 6, 30).unwrap();
+        let low = [day(today, 0.2, 5.0, 0.1, Class::BelowAction)];
+        let high = [day(today, 0.9, 15.0, 0.5, Class::AboveAction)];
+        let r_low = fleet_figures(&operator(Some(1980)), &low, today);
+        let r_high = fleet_figures(&operator(Some(1980)), &high, today);
+        let no_r_loud = fleet_figures(&operator(None), &high, today);
+        let no_r_quiet = fleet_figures(&operator(None), &low, today);
+        let mut all = [
+            Some(&no_r_quiet),
+            None,
+            Some(&r_low),
+            Some(&no_r_loud),
+            Some(&r_high),
+        ];
+        all.sort_by(|a, b| by_risk(*a, *b));
+        assert_eq!(
+            all,
+            [
+                Some(&r_high),
+                Some(&r_low),
+                Some(&no_r_loud),
+                Some(&no_r_quiet),
+                None
+            ]
+        );
+    }
+}

@@ -425,13 +425,14 @@ macro_rules! recording_rows {
                 if busy > 0 {
                     return Ok(Deleted::Busy(busy));
                 }
-                let exists: Option<i64> =
-                    sqlx::query_scalar("SELECT 1 FROM recordings WHERE tenant = $1 AND id = $2")
-                        .bind(tenant)
-                        .bind(id)
-                        .fetch_optional(&mut *tx)
-                        .await?;
-                if exists.is_none() {
+                let exists: i64 = sqlx::query_scalar(
+                    "SELECT COUNT(*) FROM recordings WHERE tenant = $1 AND id = $2",
+                )
+                .bind(tenant)
+                .bind(id)
+                .fetch_one(&mut *tx)
+                .await?;
+                if exists == 0 {
                     return Ok(Deleted::NotFound);
                 }
                 for sql in RECORDING_CASCADE {

@@ -191,6 +191,8 @@ async fn operator_crud_validation_and_tenant_isolation() {
         (reqwest::Method::DELETE, ""),
         (reqwest::Method::GET, "/days"),
         (reqwest::Method::GET, "/working-life"),
+        (reqwest::Method::GET, "/plots/days.svg"),
+        (reqwest::Method::GET, "/plots/working-life.svg"),
     ] {
         let r = app
             .client
@@ -206,17 +208,19 @@ async fn operator_crud_validation_and_tenant_isolation() {
             "{method} {suffix}"
         );
     }
-    let theirs: Value = app
-        .client
-        .get(app.url("/api/v1/operators"))
-        .bearer_auth(&other)
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
-    assert_eq!(theirs["items"].as_array().unwrap().len(), 0);
+    for list in ["/api/v1/operators", "/api/v1/operators?sort=risk"] {
+        let theirs: Value = app
+            .client
+            .get(app.url(list))
+            .bearer_auth(&other)
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        assert_eq!(theirs["items"].as_array().unwrap().len(), 0, "{list}");
+    }
 
     let gone = app
         .client
