@@ -75,7 +75,20 @@ paths:
       tags:
       - assessments
       summary: Queue an assessment of a recording.
+      description: |-
+        With `Idempotency-Key`, a retry with the same recording and request (defaults filled in) returns the
+        first assessment and queues nothing (`Idempotent-Replayed: true`); the same key with another request
+        is a 422 `idempotency_key_reused`.
       operationId: create
+      parameters:
+      - name: Idempotency-Key
+        in: header
+        description: Makes a retried submission return the first assessment (1–255 visible ASCII characters)
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
       requestBody:
         content:
           application/json:
@@ -84,8 +97,12 @@ paths:
         required: true
       responses:
         '202':
-          description: Queued
+          description: Queued (or, for a replayed Idempotency-Key, the first assessment)
           headers:
+            Idempotent-Replayed:
+              schema:
+                type: string
+              description: '`true` when an Idempotency-Key returned an earlier assessment'
             Location:
               schema:
                 type: string
@@ -95,7 +112,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/AssessmentView'
         '400':
-          description: The body is not JSON
+          description: The body is not JSON, or the Idempotency-Key is malformed
           content:
             application/problem+json:
               schema:
@@ -119,7 +136,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '422':
-          description: A field is unknown, of the wrong type or out of range (`field` names it)
+          description: A field is unknown, of the wrong type or out of range (`field` names it), or the Idempotency-Key was used with another request
           content:
             application/problem+json:
               schema:

@@ -9,10 +9,11 @@ use super::{ApiContext, Page};
 use crate::ids::{AssessmentId, RecordingId};
 use crate::jobs::Status;
 use crate::store::assessments::{AssessmentFilter, AssessmentRow, Enqueue};
+use crate::store::recordings::Idempotency;
 use crate::timestamp::Timestamp;
 use axum::Json;
 use axum::extract::{Path, Query, State};
-use axum::http::{HeaderValue, StatusCode, header};
+use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use spinedose_core::condition::GravityRemoval;
@@ -118,18 +119,47 @@ fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
         .map_err(|_| ApiError::NotFound(Missing::Assessment))
 }
 
+/// The longest `Idempotency-Key`, characters.
+const MAX_IDEMPOTENCY_KEY_CHARS: usize = 255;
+
+/// The `Idempotency-Key` header: 1–255 visible ASCII characters, or a 400 saying so.
+fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
+    let Some(value) = headers.get("idempotency-key") else {
+        return Ok(None);
+    };
+    let refuse = || ApiError::BadRequest {
+        detail: format!(
+            "Idempotency-Key must be 1 to {MAX_IDEMPOTENCY_KEY_CHARS} visible ASCII characters"
+        ),
+    };
+    let key = value.to_str().map_err(|_| refuse())?;
+    if key.is_empty()
+        || key.len() > MAX_IDEMPOTENCY_KEY_CHARS
+        || !key.bytes().all(|b| b.is_ascii_graphic())
+    {
+        return Err(refuse());
+    }
+    Ok(Some(key.to_owned()))
+}
+
 /// Queue an assessment of a recording.
+///
+/// With `Idempotency-Key`, a retry with the same recording and request (defaults filled in) returns the
+/// first assessment and queues nothing (`Idempotent-Replayed: true`); the same key with another request
+/// is a 422 `idempotency_key_reused`.
 #[utoipa::path(
     post, path = "/api/v1/assessments", tag = "assessments",
     request_body = NewAssessment,
+    params(("Idempotency-Key" = Option<String>, Header, description = "Makes a retried submission return the first assessment (1–255 visible ASCII characters)")),
     responses(
-        (status = 202, description = "Queued", body = AssessmentView,
-         headers(("Location" = String, description = "Path to poll"))),
-        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 202, description = "Queued (or, for a replayed Idempotency-Key, the first assessment)", body = AssessmentView,
+         headers(("Location" = String, description = "Path to poll"),
+                 ("Idempotent-Replayed" = String, description = "`true` when an Idempotency-Key returned an earlier assessment"))),
+        (status = 400, description = "The body is not JSON, or the Idempotency-Key is malformed", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Not application/json", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "A field is unknown, of the wrong type or out of range (`field` names it)", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "A field is unknown, of the wrong type or out of range (`field` names it), or the Idempotency-Key was used with another request", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "Queue full (see Retry-After)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -137,21 +167,45 @@ fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
 pub async fn create(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
+    headers: HeaderMap,
     ApiJson(body): ApiJson<NewAssessment>,
 ) -> Result<Response, ApiError> {
+    let key = idempotency_key(&headers)?;
     let (recording_id, input) = body.input()?;
     let options = input.parse()?;
     let request = AssessmentInput::normalized(&options);
-    let id = match ctx
+    let idempotency = match key {
+        Some(key) => {
+            let request_json = serde_json::to_string(&request)
+                .map_err(|e| ApiError::Internal(format!("request not serialisable: {e}")))?;
+            Some(Idempotency::for_assessment(
+                key,
+                &recording_id.to_string(),
+                &request_json,
+            ))
+        }
+        None => None,
+    };
+    let (id, replayed) = match ctx
         .store
-        .enqueue_assessment(&tenant, &recording_id, &request, ctx.config.max_queued)
+        .enqueue_assessment(
+            &tenant,
+            &recording_id,
+            &request,
+            ctx.config.max_queued,
+            idempotency.as_ref(),
+        )
         .await?
     {
-        Enqueue::Queued(id) => id,
+        Enqueue::Queued(id) => (id, false),
+        Enqueue::Replayed(id) => (id, true),
+        Enqueue::KeyReused => return Err(ApiError::IdempotencyKeyReused),
         Enqueue::NoSuchRecording => return Err(ApiError::NotFound(Missing::Recording)),
         Enqueue::QueueFull => return Err(ApiError::QueueFull { retry_after_s: 5 }),
     };
-    ctx.jobs_notify.notify_one();
+    if !replayed {
+        ctx.jobs_notify.notify_one();
+    }
     let row = ctx
         .store
         .assessment(&tenant, &id)
@@ -160,6 +214,12 @@ pub async fn create(
     let mut response = (StatusCode::ACCEPTED, Json(view(row)?)).into_response();
     if let Ok(loc) = HeaderValue::from_str(&location(&id)) {
         response.headers_mut().insert(header::LOCATION, loc);
+    }
+    if replayed {
+        response.headers_mut().insert(
+            HeaderName::from_static("idempotent-replayed"),
+            HeaderValue::from_static("true"),
+        );
     }
     Ok(response)
 }

@@ -1,4 +1,5 @@
 use super::postgres::PgDb;
+use super::recordings::Idempotency;
 use super::sqlite::SqliteDb;
 use super::{StoreError, now};
 use crate::ids::{AssessmentId, RecordingId};
@@ -77,6 +78,10 @@ impl TryFrom<Row> for AssessmentRow {
 #[derive(Debug)]
 pub enum Enqueue {
     Queued(AssessmentId),
+    /// The `Idempotency-Key` was used before with this request: the first assessment.
+    Replayed(AssessmentId),
+    /// The `Idempotency-Key` was used before with another request.
+    KeyReused,
     NoSuchRecording,
     /// The queue holds `max_queued` jobs already.
     QueueFull,
@@ -103,12 +108,15 @@ const SELECT_ROW: &str = "SELECT a.id, a.recording_id, a.created_at, a.request, 
 pub trait AssessmentRows {
     /// Queues an assessment of a tenant's recording unless the queue is full (one write transaction;
     /// on PostgreSQL the bound is approximate under concurrent submissions, by at most the number of nodes).
+    /// With `idempotency` (built by [`Idempotency::for_assessment`] from the request as stored), a key seen
+    /// before answers `Replayed` or `KeyReused` and queues nothing.
     async fn enqueue_assessment(
         &self,
         tenant: &str,
         recording_id: &RecordingId,
         request: &AssessmentInput,
         max_queued: u32,
+        idempotency: Option<&Idempotency>,
     ) -> Result<Enqueue, StoreError>;
 
     async fn assessment(
@@ -141,6 +149,34 @@ pub trait AssessmentRows {
 
 macro_rules! assessment_rows {
     ($backend:ty) => {
+        impl $backend {
+            /// What an `Idempotency-Key` seen before answers, if it was.
+            async fn idempotent_assessment(
+                &self,
+                tenant: &str,
+                idempotency: Option<&Idempotency>,
+            ) -> Result<Option<Enqueue>, StoreError> {
+                let Some(i) = idempotency else {
+                    return Ok(None);
+                };
+                let seen: Option<(String, AssessmentId)> = sqlx::query_as(
+                    "SELECT request_sha256, assessment_id FROM assessment_idempotency_keys \
+                     WHERE tenant = $1 AND key = $2",
+                )
+                .bind(tenant)
+                .bind(&i.key)
+                .fetch_optional(&self.pool)
+                .await?;
+                Ok(seen.map(|(sha, id)| {
+                    if sha == i.request_sha256 {
+                        Enqueue::Replayed(id)
+                    } else {
+                        Enqueue::KeyReused
+                    }
+                }))
+            }
+        }
+
         #[async_trait]
         impl AssessmentRows for $backend {
             async fn enqueue_assessment(
@@ -149,9 +185,13 @@ macro_rules! assessment_rows {
                 recording_id: &RecordingId,
                 request: &AssessmentInput,
                 max_queued: u32,
+                idempotency: Option<&Idempotency>,
             ) -> Result<Enqueue, StoreError> {
                 let request_json = serde_json::to_string(request)
                     .map_err(|e| StoreError::Corrupt(format!("request not serialisable: {e}")))?;
+                if let Some(seen) = self.idempotent_assessment(tenant, idempotency).await? {
+                    return Ok(seen);
+                }
                 let mut tx = self.begin_write().await?;
                 let exists: i64 =
                     sqlx::query_scalar("SELECT COUNT(*) FROM recordings WHERE tenant = $1 AND id = $2")
@@ -185,6 +225,28 @@ macro_rules! assessment_rows {
                     .bind(&id)
                     .execute(&mut *tx)
                     .await?;
+                if let Some(i) = idempotency {
+                    let stored = sqlx::query(
+                        "INSERT INTO assessment_idempotency_keys \
+                         (tenant, key, request_sha256, assessment_id, created_at) \
+                         VALUES ($1, $2, $3, $4, $5) ON CONFLICT (tenant, key) DO NOTHING",
+                    )
+                    .bind(tenant)
+                    .bind(&i.key)
+                    .bind(&i.request_sha256)
+                    .bind(&id)
+                    .bind(now())
+                    .execute(&mut *tx)
+                    .await?;
+                    if stored.rows_affected() == 0 {
+                        // A concurrent retry with the same key committed first: keep its assessment.
+                        drop(tx);
+                        return self
+                            .idempotent_assessment(tenant, idempotency)
+                            .await?
+                            .ok_or_else(|| StoreError::Corrupt("idempotency key vanished".into()));
+                    }
+                }
                 Self::job_queued(&mut tx).await?;
                 tx.commit().await?;
                 Ok(Enqueue::Queued(id))

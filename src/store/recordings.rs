@@ -157,7 +157,9 @@ pub enum Deleted {
 
 /// Deletes one recording (`$1`) and everything derived from it, in the caller's transaction: its
 /// assessments with their jobs, results and series, its idempotency keys and chunk references.
-pub(super) const RECORDING_CASCADE: [&str; 7] = [
+pub(super) const RECORDING_CASCADE: [&str; 8] = [
+    "DELETE FROM assessment_idempotency_keys WHERE assessment_id IN \
+     (SELECT id FROM assessments WHERE recording_id = $1)",
     "DELETE FROM assessment_series WHERE assessment_id IN \
      (SELECT id FROM assessments WHERE recording_id = $1)",
     "DELETE FROM assessment_results WHERE assessment_id IN \

@@ -138,3 +138,104 @@ async fn a_corrupt_stored_chunk_fails_the_job_naming_the_chunk() {
     assert_eq!(health.status(), 200);
     app.stop().await;
 }
+
+/// `POST /api/v1/assessments` with an `Idempotency-Key`.
+async fn submit_with_key(
+    app: &crate::helpers::TestApp,
+    key: &str,
+    body: &serde_json::Value,
+) -> reqwest::Response {
+    app.post("/api/v1/assessments")
+        .header("idempotency-key", key)
+        .json(body)
+        .send()
+        .await
+        .expect("request sent")
+}
+
+#[tokio::test]
+async fn a_retried_submission_with_an_idempotency_key_returns_the_first_assessment() {
+    let app = spawn_app().await;
+    let rec = app
+        .upload_ok(json_recording(4000, 400.0), "application/json", "")
+        .await;
+    let body = serde_json::json!({"recording_id": rec, "exposure": {"daily_exposure_h": 6}});
+    let first = submit_with_key(&app, "gw-17/batch-0042", &body).await;
+    assert_eq!(first.status(), 202);
+    assert!(first.headers().get("idempotent-replayed").is_none());
+    let first_location = location(&first);
+    let first: serde_json::Value = first.json().await.unwrap();
+
+    // Eight concurrent retries (a gateway retrying blindly) all get the first assessment.
+    let retries = futures_util::future::join_all(
+        (0..8).map(|_| submit_with_key(&app, "gw-17/batch-0042", &body)),
+    )
+    .await;
+    for r in retries {
+        assert_eq!(r.status(), 202);
+        assert_eq!(r.headers()["idempotent-replayed"], "true");
+        assert_eq!(location(&r), first_location);
+    }
+    // The defaults spelled out are the same request.
+    let spelled = serde_json::json!({"recording_id": rec,
+        "exposure": {"daily_exposure_h": 6.0, "days_per_year": 240, "age_start_years": 20, "exposure_years": 45},
+        "options": {"integrator": "rk4"}});
+    let same: serde_json::Value = submit_with_key(&app, "gw-17/batch-0042", &spelled)
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(same["id"], first["id"]);
+    let listed = app
+        .get_json(&format!("/api/v1/assessments?recording_id={rec}"))
+        .await;
+    assert_eq!(listed["items"].as_array().unwrap().len(), 1, "{listed}");
+
+    // The same key with another request is refused; the first assessment is untouched.
+    let other = serde_json::json!({"recording_id": rec, "exposure": {"daily_exposure_h": 7}});
+    let refused = submit_with_key(&app, "gw-17/batch-0042", &other).await;
+    assert_eq!(
+        problem(refused, 422).await["code"],
+        "idempotency_key_reused"
+    );
+    let done = app.wait_finished(first["id"].as_str().unwrap()).await;
+    assert_eq!(done["status"], "done");
+    assert_eq!(done["report"]["exposure"]["daily_exposure_h"], 6.0);
+
+    // A new key is a new assessment; keys belong to a tenant.
+    let fresh: serde_json::Value = submit_with_key(&app, "gw-17/batch-0043", &body)
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_ne!(fresh["id"], first["id"]);
+    let (_, other_key) = app.store.create_key("other").await.unwrap();
+    let theirs = app
+        .client
+        .post(app.url("/api/v1/assessments"))
+        .bearer_auth(&other_key)
+        .header("idempotency-key", "gw-17/batch-0042")
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    // Their tenant has no such recording: the key does not leak ours.
+    assert_eq!(problem(theirs, 404).await["code"], "unknown_recording");
+
+    // A malformed key is a 400 naming the header.
+    for bad in ["", &"k".repeat(256), "clé"] {
+        let r = app
+            .post("/api/v1/assessments")
+            .header("idempotency-key", bad.as_bytes())
+            .json(&body)
+            .send()
+            .await
+            .unwrap();
+        let p = problem(r, 400).await;
+        assert!(
+            p["detail"].as_str().unwrap().contains("Idempotency-Key"),
+            "{p}"
+        );
+    }
+    app.stop().await;
+}
