@@ -107,8 +107,16 @@ pub struct ServeConfig {
     #[arg(long, env = "SPINEDOSE_MAX_QUEUED", default_value_t = 1000)]
     pub max_queued: u32,
     /// How long a worker's claim on a job lasts without a heartbeat, in seconds.
-    #[arg(long, env = "SPINEDOSE_LEASE_S", default_value_t = 30.0)]
+    #[arg(long, env = "SPINEDOSE_LEASE_S", default_value_t = 10.0)]
     pub lease_s: f64,
+    /// How often a running job renews its lease, in seconds (at most a third of --lease-s).
+    #[arg(long, env = "SPINEDOSE_HEARTBEAT_S", default_value_t = 2.5)]
+    pub heartbeat_s: f64,
+    /// This node's stable identity, carried by its leases: on start it requeues at once the jobs its
+    /// previous life held. Default: the one kept in `<data-dir>/node-id` (created on first start). Give
+    /// each node its own.
+    #[arg(long, env = "SPINEDOSE_NODE_ID", value_name = "ID")]
+    pub node_id: Option<crate::node::NodeId>,
     /// Attempts (claims) of a job before it is marked failed.
     #[arg(long, env = "SPINEDOSE_MAX_ATTEMPTS", default_value_t = 3)]
     pub max_attempts: u32,
@@ -153,7 +161,9 @@ impl ServeConfig {
             workers: 2,
             max_upload_mb: 512,
             max_queued: 1000,
-            lease_s: 30.0,
+            lease_s: 10.0,
+            heartbeat_s: 2.5,
+            node_id: None,
             max_attempts: 3,
             shutdown_grace_s: 10.0,
             metrics_token: None,
@@ -168,6 +178,14 @@ impl ServeConfig {
 
     pub fn lease(&self) -> Duration {
         Duration::from_secs_f64(self.lease_s.clamp(0.2, 86_400.0))
+    }
+
+    /// The lease and its heartbeat (the queue clamps the heartbeat to a third of the lease).
+    pub fn lease_timing(&self) -> crate::jobs::queue::LeaseTiming {
+        crate::jobs::queue::LeaseTiming {
+            lease: self.lease(),
+            heartbeat: Duration::from_secs_f64(self.heartbeat_s.clamp(0.05, 3_600.0)),
+        }
     }
 
     pub fn shutdown_grace(&self) -> Duration {

@@ -139,3 +139,7 @@ id_type!(
     /// An operator's id (the person; the `operator_id` label of recordings is its `external_id`).
     OperatorId
 );
+id_type!(
+    /// An audit event's id.
+    AuditId
+);

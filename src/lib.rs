@@ -17,6 +17,8 @@ pub mod http;
 pub mod ids;
 /// The durable job queue (a job row per assessment, leases) and the bounded blocking worker pool.
 pub mod jobs;
+/// A node's stable identity (`serve --node-id`, or kept in the data directory): crash recovery.
+pub mod node;
 /// The one pipeline of the CLI and the service: decode a recording, assess it.
 pub mod pipeline;
 /// Streaming the model's full-rate time series as CSV (`analyze --series`).

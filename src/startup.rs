@@ -4,11 +4,13 @@
 
 use crate::config::ServeConfig;
 use crate::http::error::{panic_response, render_problems};
+use crate::http::audit::audit_trail;
 use crate::http::headers::security_headers;
 use crate::http::openapi::{api_router, ops_router};
 use crate::http::ops::track_latency;
 use crate::http::{ApiContext, static_files};
 use crate::jobs::queue::Queue;
+use crate::node::NodeIdentity;
 use crate::jobs::worker::{Compute, WorkerContext, core_compute, spawn_pool};
 use crate::store::sweep::spawn_sweeper;
 use crate::store::{Store, StoreError};
@@ -44,6 +46,8 @@ pub enum StartError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Identity(#[from] crate::node::IdentityError),
     #[error("server: {0}")]
     Serve(std::io::Error),
 }
@@ -58,6 +62,8 @@ pub struct Application {
     worker_ctx: WorkerContext,
     shutdown_tx: watch::Sender<bool>,
     initial_key: Option<String>,
+    /// Held for the process's life: its lock keeps the identity this process's alone.
+    node: NodeIdentity,
 }
 
 fn write_key_file(path: &Path, key: &str) -> std::io::Result<()> {
@@ -102,8 +108,10 @@ impl Application {
             path: data_dir.clone(),
             source,
         })?;
+        let node = NodeIdentity::resolve(config.node_id.as_ref(), data_dir)?;
         let store = config.store.open().await?;
         tracing::info!(
+            node = node.id.as_str(),
             database = %config.store.database(),
             blob_store = store.blobs().describe(),
             role = ?config.role,
@@ -131,7 +139,12 @@ impl Application {
         };
         let worker_ctx = WorkerContext {
             store: store.clone(),
-            queue: Queue::new(store.clone(), config.lease(), config.max_attempts),
+            queue: Queue::new(
+                store.clone(),
+                config.lease_timing(),
+                config.max_attempts,
+                node.id.as_str(),
+            ),
             compute,
             notify,
             shutdown: shutdown_rx,
@@ -157,6 +170,7 @@ impl Application {
             worker_ctx,
             shutdown_tx,
             initial_key,
+            node,
         })
     }
 
@@ -189,6 +203,18 @@ impl Application {
         } else {
             None
         };
+        if role.runs_jobs() && self.node.reclaims {
+            // Jobs this node held when it last stopped (a crash) would otherwise wait out their leases.
+            match self.worker_ctx.queue.reclaim_own().await {
+                Ok(0) => {}
+                Ok(n) => tracing::info!(
+                    jobs = n,
+                    node = self.node.id.as_str(),
+                    "requeued the jobs this node held when it last stopped"
+                ),
+                Err(e) => tracing::error!(error = %e, "requeuing this node's jobs failed; they wait for their leases"),
+            }
+        }
         if role.runs_jobs() {
             background.extend(spawn_pool(self.config.workers, self.worker_ctx));
         }
@@ -218,7 +244,8 @@ impl Application {
 /// The whole HTTP application: API routes, OpenAPI document and Swagger UI, the dashboard, middleware.
 pub fn router(ctx: ApiContext, max_upload_bytes: usize) -> Router {
     let (api, openapi) = api_router(max_upload_bytes).split_for_parts();
-    api.route_layer(middleware::from_fn(track_latency))
+    api.route_layer(middleware::from_fn_with_state(ctx.clone(), audit_trail))
+        .route_layer(middleware::from_fn(track_latency))
         .merge(SwaggerUi::new("/docs").url("/api/openapi.json", openapi))
         .fallback(static_files::serve)
         .with_state(ctx)

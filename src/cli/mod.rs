@@ -4,6 +4,7 @@
 use crate::config::{ServeConfig, StoreArgs};
 use crate::ids::KeyId;
 use crate::startup::{Application, shutdown_signal};
+use crate::store::audit::AuditAction;
 use crate::store::blobs::BlobStore;
 use crate::store::copy::copy_store;
 use crate::store::{DatabaseUrl, Store};
@@ -38,6 +39,30 @@ pub enum Command {
     Store {
         #[command(subcommand)]
         command: StoreCommand,
+    },
+    /// Write a consistent copy of the embedded SQLite database to a new file, while the server runs
+    /// (`VACUUM INTO`). The samples are not in it: copy the blob directory after it (see README, Backups).
+    Backup {
+        /// The store, as for `serve`.
+        #[command(flatten)]
+        store: StoreArgs,
+        /// The new backup file (must not exist).
+        #[arg(long, value_name = "FILE")]
+        to: std::path::PathBuf,
+    },
+    /// Put a backup made by `spinedose backup` in place of the embedded database. Stop the server first
+    /// (refused while any process holds the database open); checks the file is a spinedose database whose
+    /// migrations this binary knows.
+    Restore {
+        /// The store, as for `serve`.
+        #[command(flatten)]
+        store: StoreArgs,
+        /// The backup file.
+        #[arg(long, value_name = "FILE")]
+        from: std::path::PathBuf,
+        /// Replace an existing database.
+        #[arg(long)]
+        force: bool,
     },
     /// Manage API keys.
     Keys {
@@ -135,6 +160,20 @@ pub fn run(cli: Cli) -> ExitCode {
                 Err(code) => return code,
             };
             rt.block_on(store_command(command))
+        }
+        Command::Backup { store, to } => {
+            let rt = match runtime() {
+                Ok(rt) => rt,
+                Err(code) => return code,
+            };
+            rt.block_on(backup_command(&store, Backup::To(to)))
+        }
+        Command::Restore { store, from, force } => {
+            let rt = match runtime() {
+                Ok(rt) => rt,
+                Err(code) => return code,
+            };
+            rt.block_on(backup_command(&store, Backup::From { from, force }))
         }
         Command::Keys { store, command } => {
             let rt = match runtime() {
@@ -264,6 +303,73 @@ async fn store_command(command: StoreCommand) -> ExitCode {
     }
 }
 
+enum Backup {
+    To(std::path::PathBuf),
+    From {
+        from: std::path::PathBuf,
+        force: bool,
+    },
+}
+
+async fn backup_command(store: &StoreArgs, what: Backup) -> ExitCode {
+    use crate::store::backup;
+    let DatabaseUrl::Sqlite(db) = store.database() else {
+        eprintln!(
+            "error: backup and restore are for the embedded SQLite database; back PostgreSQL up with pg_dump"
+        );
+        return ExitCode::FAILURE;
+    };
+    let (done, verb) = match &what {
+        Backup::To(to) => (backup::backup(&db, to).await, "backed up"),
+        Backup::From { from, force } => (backup::restore(from, &db, *force).await, "restored"),
+    };
+    match done {
+        Ok(s) => {
+            eprintln!(
+                "{verb} {} ({} recordings, {} assessments, migration {}); the blob store {} is not in it",
+                db.display(),
+                s.recordings,
+                s.assessments,
+                s.migration,
+                store.blob_store_url()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Revokes the key `id` and records it in its tenant's audit trail; false when no active key has the id.
+async fn revoke(store: &Store, id: &str) -> Result<bool, crate::store::StoreError> {
+    let Ok(key_id) = id.parse::<KeyId>() else {
+        eprintln!("error: no active key with id {id}");
+        return Ok(false);
+    };
+    let tenant = store
+        .list_keys()
+        .await?
+        .into_iter()
+        .find(|k| k.id == key_id)
+        .map(|k| k.tenant);
+    let revoked = store.revoke_key(&key_id).await?;
+    match (revoked, tenant) {
+        (true, Some(tenant)) => {
+            store
+                .record_audit(&tenant, None, AuditAction::KeyRevoked, key_id.as_str())
+                .await?;
+            eprintln!("revoked {id}");
+            Ok(true)
+        }
+        _ => {
+            eprintln!("error: no active key with id {id}");
+            Ok(false)
+        }
+    }
+}
+
 async fn keys(store: StoreArgs, command: KeysCommand) -> ExitCode {
     let store = match store.open().await {
         Ok(s) => s,
@@ -273,11 +379,17 @@ async fn keys(store: StoreArgs, command: KeysCommand) -> ExitCode {
         }
     };
     let result = match command {
-        KeysCommand::Create { tenant } => store.create_key(&tenant).await.map(|(info, key)| {
-            eprintln!("created key {} for tenant {}", info.id, info.tenant);
-            println!("{key}");
-            true
-        }),
+        KeysCommand::Create { tenant } => match store.create_key(&tenant).await {
+            Ok((info, key)) => {
+                eprintln!("created key {} for tenant {}", info.id, info.tenant);
+                println!("{key}");
+                store
+                    .record_audit(&info.tenant, None, AuditAction::KeyCreated, info.id.as_str())
+                    .await
+                    .map(|()| true)
+            }
+            Err(e) => Err(e),
+        },
         KeysCommand::List => store.list_keys().await.map(|keys| {
             for k in keys {
                 println!(
@@ -292,19 +404,7 @@ async fn keys(store: StoreArgs, command: KeysCommand) -> ExitCode {
             }
             true
         }),
-        KeysCommand::Revoke { id } => {
-            let revoked = match id.parse::<KeyId>() {
-                Ok(key_id) => store.revoke_key(&key_id).await,
-                Err(_) => Ok(false),
-            };
-            revoked.inspect(|&revoked| {
-                if revoked {
-                    eprintln!("revoked {id}");
-                } else {
-                    eprintln!("error: no active key with id {id}");
-                }
-            })
-        }
+        KeysCommand::Revoke { id } => revoke(&store, &id).await,
     };
     store.close().await;
     match result {

@@ -111,6 +111,9 @@ pub enum ProblemCode {
     CorruptSamples,
     /// A database or the blob store does not answer (`/readyz`; retry later).
     NotReady,
+    /// A write failed for lack of space (disk, file-size limit or quota full); nothing stored before was
+    /// changed. Retry once space is freed.
+    InsufficientStorage,
     /// Anything else on the server's side.
     Internal,
 }
@@ -142,6 +145,7 @@ impl ProblemCode {
             | InvalidWav | InvalidScale => "invalid-recording",
             InvalidStoredRequest | CorruptSamples => "assessment-failed",
             NotReady => "not-ready",
+            InsufficientStorage => "insufficient-storage",
             AttemptsExhausted => "attempts-exhausted",
             ComputationPanicked | Internal => "internal",
         }
@@ -284,10 +288,18 @@ pub enum ApiError {
     InvalidDayFigures { detail: String },
     #[error("the job queue is full; retry later")]
     QueueFull { retry_after_s: u32 },
-    #[error("internal error")]
+    #[error("{}", store_detail(.0))]
     Store(#[from] StoreError),
     #[error("internal error: {0}")]
     Internal(String),
+}
+
+fn store_detail(e: &StoreError) -> &'static str {
+    if e.is_storage_full() {
+        "the server has no room to store this (disk, file-size limit or quota full); nothing stored before was changed"
+    } else {
+        "internal error"
+    }
 }
 
 fn missing_detail(m: Missing) -> String {
@@ -327,6 +339,7 @@ impl ApiError {
             | Self::OperatorExists { .. }
             | Self::OperatorHasRecordings { .. } => StatusCode::CONFLICT,
             Self::QueueFull { .. } => StatusCode::SERVICE_UNAVAILABLE,
+            Self::Store(e) if e.is_storage_full() => StatusCode::INSUFFICIENT_STORAGE,
             Self::Store(_) | Self::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -360,6 +373,7 @@ impl ApiError {
             Self::DayExceeds24h { .. } => ProblemCode::DayExceeds24h,
             Self::InvalidOperator { .. } => ProblemCode::InvalidOperator,
             Self::InvalidDayFigures { .. } => ProblemCode::InvalidDayFigures,
+            Self::Store(e) if e.is_storage_full() => ProblemCode::InsufficientStorage,
             Self::Store(_) | Self::Internal(_) => ProblemCode::Internal,
         }
     }
@@ -407,6 +421,9 @@ impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let status = self.status();
         match &self {
+            Self::Store(e) if e.is_storage_full() => {
+                tracing::error!(error = %e, "storage full: write refused with 507")
+            }
             Self::Store(e) => tracing::error!(error = %e, "store error"),
             Self::Internal(detail) => tracing::error!(error = %detail, "internal error"),
             _ => {}
@@ -465,6 +482,7 @@ fn code_for(status: StatusCode) -> ProblemCode {
         413 => ProblemCode::PayloadTooLarge,
         415 => ProblemCode::UnsupportedMediaType,
         422 => ProblemCode::InvalidBody,
+        507 => ProblemCode::InsufficientStorage,
         _ => ProblemCode::Internal,
     }
 }

@@ -1,7 +1,7 @@
 //! The router, built from utoipa-annotated handlers so the OpenAPI document cannot drift from the code,
 //! and the document itself (`spinedose openapi`, `GET /api/openapi.json`, Swagger UI at `/docs`).
 
-use super::{ApiContext, assessments, operators, ops, plots, recordings};
+use super::{ApiContext, assessments, audit, operators, ops, plots, recordings};
 use axum::extract::DefaultBodyLimit;
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
@@ -20,6 +20,7 @@ use utoipa_axum::routes;
         (name = "recordings", description = "Seat acceleration recordings"),
         (name = "assessments", description = "Assessments (durable jobs), reports, series and plots"),
         (name = "operators", description = "Operators, their days and working lives"),
+        (name = "audit", description = "The tenant's audit trail (ids, never labels)"),
         (name = "operations", description = "Health, readiness and metrics"),
     )
 )]
@@ -70,6 +71,7 @@ pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
         .routes(routes!(operators::get, operators::patch, operators::delete))
         .routes(routes!(operators::days))
         .routes(routes!(operators::get_working_life))
+        .routes(routes!(audit::list_audit))
         .routes(routes!(ops::healthz))
         .routes(routes!(ops::readyz))
         .routes(routes!(ops::metrics))

@@ -412,6 +412,10 @@ pub struct DeleteOperatorQuery {
     /// Also delete the recordings labelled with the operator's `external_id` and their assessments.
     #[serde(default)]
     pub cascade: bool,
+    /// Erase: the operator, every recording labelled with it and all stored of them (samples, results,
+    /// series), so nothing of it remains in the database or the blob store (implies `cascade`).
+    #[serde(default)]
+    pub erase: bool,
 }
 
 /// Delete an operator. Refused with 409 while recordings carry its `external_id`, unless `cascade=true`.
@@ -432,6 +436,10 @@ pub async fn delete(
     Path(id): Path<String>,
     Query(q): Query<DeleteOperatorQuery>,
 ) -> Result<StatusCode, ApiError> {
+    if q.erase {
+        let erased = ctx.store.erase_operator(&tenant, &operator_id(&id)?).await?;
+        return super::audit::erased(erased, Missing::Operator);
+    }
     match ctx
         .store
         .delete_operator(&tenant, &operator_id(&id)?, q.cascade)

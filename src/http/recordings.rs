@@ -209,6 +209,7 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
         (status = 413, description = "Larger than the upload limit", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Unsupported content type", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "The file is not a valid recording (with code, line, column, field)", body = Problem, content_type = "application/problem+json"),
+        (status = 507, description = "No room to store it (disk, file-size limit or quota full); nothing stored before changed", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -447,12 +448,23 @@ pub async fn list_recordings(
     Ok(Json(Page { items, next_cursor }))
 }
 
-/// Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them).
+/// `DELETE /api/v1/recordings/{id}?erase=true`.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct DeleteRecordingQuery {
+    /// Erase: delete the recording with its samples and every assessment of it (results, series), so
+    /// nothing of it remains in the database or the blob store.
+    #[serde(default)]
+    pub erase: bool,
+}
+
+/// Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them),
+/// unless `erase=true`, which removes them too.
 #[utoipa::path(
     delete, path = "/api/v1/recordings/{id}", tag = "recordings",
-    params(("id" = String, Path, description = "Recording id")),
+    params(("id" = String, Path, description = "Recording id"), DeleteRecordingQuery),
     responses(
-        (status = 204, description = "Deleted"),
+        (status = 204, description = "Deleted (erased with `erase=true`)"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "Assessments refer to the recording", body = Problem, content_type = "application/problem+json"),
@@ -463,7 +475,12 @@ pub async fn delete_recording(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
+    Query(q): Query<DeleteRecordingQuery>,
 ) -> Result<StatusCode, ApiError> {
+    if q.erase {
+        let erased = ctx.store.erase_recording(&tenant, &recording_id(&id)?).await?;
+        return super::audit::erased(erased, Missing::Recording);
+    }
     match ctx
         .store
         .delete_recording(&tenant, &recording_id(&id)?)

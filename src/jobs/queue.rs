@@ -1,10 +1,11 @@
 use super::JobFailure;
 use crate::ids::{AssessmentId, RecordingId};
-use crate::store::jobs::JobResult;
+use crate::store::jobs::{JobResult, Worker};
 use crate::store::{Store, StoreError};
 use spinedose_core::decimate::SeriesPoints;
 use spinedose_core::options::AssessmentInput;
 use spinedose_core::report::Report;
+use std::sync::Arc;
 use std::time::Duration;
 
 /// A job a worker holds the lease of.
@@ -23,7 +24,18 @@ pub struct ClaimedJob {
 pub struct Queue {
     store: Store,
     lease: Duration,
+    heartbeat: Duration,
     max_attempts: u32,
+    /// This process's stable identity (`serve --node-id`), recorded with every lease it takes.
+    node: Arc<str>,
+}
+
+/// How long leases last and how often a running job renews its own.
+#[derive(Clone, Copy, Debug)]
+pub struct LeaseTiming {
+    pub lease: Duration,
+    /// Clamped to a third of the lease, so two heartbeats may be lost before the lease expires.
+    pub heartbeat: Duration,
 }
 
 /// The lease was lost (expired and claimed by another worker): the result is discarded.
@@ -46,11 +58,13 @@ fn lease_ms(d: Duration) -> i64 {
 }
 
 impl Queue {
-    pub fn new(store: Store, lease: Duration, max_attempts: u32) -> Self {
+    pub fn new(store: Store, timing: LeaseTiming, max_attempts: u32, node: &str) -> Self {
         Self {
             store,
-            lease,
+            lease: timing.lease,
+            heartbeat: timing.heartbeat.min(timing.lease / 3),
             max_attempts: max_attempts.max(1),
+            node: node.into(),
         }
     }
 
@@ -58,11 +72,32 @@ impl Queue {
         self.lease
     }
 
+    /// How often a running job's lease is renewed.
+    pub fn heartbeat_every(&self) -> Duration {
+        self.heartbeat
+    }
+
+    pub fn node(&self) -> &str {
+        &self.node
+    }
+
+    /// Requeues the jobs this node's previous life held (see [`crate::store::jobs::JobRows::requeue_node_jobs`]).
+    pub async fn reclaim_own(&self) -> Result<u64, StoreError> {
+        self.store.requeue_node_jobs(&self.node).await
+    }
+
     /// Claims the oldest queued job, or a running one whose lease expired. A job that has used all its
     /// attempts is marked failed instead of claimed.
     pub async fn claim(&self, worker: &str) -> Result<Option<ClaimedJob>, StoreError> {
         self.store
-            .claim_job(worker, lease_ms(self.lease), self.max_attempts)
+            .claim_job(
+                &Worker {
+                    id: worker,
+                    node: &self.node,
+                },
+                lease_ms(self.lease),
+                self.max_attempts,
+            )
             .await
     }
 

@@ -154,8 +154,7 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
         })
     });
 
-    let beat = (ctx.queue.lease() / 3).min(Duration::from_secs(1));
-    let mut heartbeat = tokio::time::interval(beat);
+    let mut heartbeat = tokio::time::interval(ctx.queue.heartbeat_every());
     heartbeat.tick().await;
     let mut deadline: Option<tokio::time::Instant> = None;
     let result = loop {

@@ -22,7 +22,14 @@ fn encode_failure(failure: &JobFailure) -> Result<String, StoreError> {
 }
 
 const FAIL_SQL: &str = "UPDATE jobs SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
-     lease_until_ms = NULL WHERE assessment_id = $3 AND lease_owner = $4 AND status = 'running'";
+     lease_until_ms = NULL, lease_node = NULL WHERE assessment_id = $3 AND lease_owner = $4 AND status = 'running'";
+
+/// Who claims: the worker (its id is the lease owner every later write names) and the node it runs on.
+#[derive(Clone, Copy, Debug)]
+pub struct Worker<'a> {
+    pub id: &'a str,
+    pub node: &'a str,
+}
 
 /// Claim, heartbeat, complete, fail, release: every write after the claim names the worker holding the
 /// lease, so a worker whose lease expired and was claimed again changes nothing.
@@ -32,10 +39,15 @@ pub trait JobRows {
     /// attempts, or whose stored request no longer parses, is marked failed instead of claimed.
     async fn claim_job(
         &self,
-        worker: &str,
+        worker: &Worker<'_>,
         lease_ms: i64,
         max_attempts: u32,
     ) -> Result<Option<ClaimedJob>, StoreError>;
+
+    /// Gives back to the queue every running job whose lease a worker of `node` holds: called when that
+    /// node starts, so the jobs its previous life held (it crashed) run again at once instead of after
+    /// their leases expire. Their attempts still count. Returns how many.
+    async fn requeue_node_jobs(&self, node: &str) -> Result<u64, StoreError>;
 
     /// Extends the lease and records progress; false when the lease is no longer this worker's.
     async fn heartbeat_job(
@@ -72,7 +84,7 @@ macro_rules! job_rows {
         impl JobRows for $backend {
             async fn claim_job(
                 &self,
-                worker: &str,
+                worker: &Worker<'_>,
                 lease_ms: i64,
                 max_attempts: u32,
             ) -> Result<Option<ClaimedJob>, StoreError> {
@@ -106,7 +118,7 @@ macro_rules! job_rows {
                     if let Some(failure) = failure {
                         sqlx::query(
                             "UPDATE jobs SET status = 'failed', error = $1, finished_at = $2, lease_owner = NULL, \
-                             lease_until_ms = NULL WHERE assessment_id = $3",
+                             lease_until_ms = NULL, lease_node = NULL WHERE assessment_id = $3",
                         )
                         .bind(encode_failure(&failure)?)
                         .bind(now())
@@ -120,12 +132,14 @@ macro_rules! job_rows {
                     let Ok(request) = request else { continue };
                     sqlx::query(
                         "UPDATE jobs SET status = 'running', attempts = attempts + 1, lease_owner = $1, \
-                         lease_until_ms = $2, started_at = COALESCE(started_at, $3) WHERE assessment_id = $4",
+                         lease_until_ms = $2, started_at = COALESCE(started_at, $3), lease_node = $5 \
+                         WHERE assessment_id = $4",
                     )
-                    .bind(worker)
+                    .bind(worker.id)
                     .bind(now_ms + lease_ms)
                     .bind(now())
                     .bind(&id)
+                    .bind(worker.node)
                     .execute(&mut *tx)
                     .await?;
                     tx.commit().await?;
@@ -137,6 +151,22 @@ macro_rules! job_rows {
                         attempt: attempts + 1,
                     }));
                 }
+            }
+
+            async fn requeue_node_jobs(&self, node: &str) -> Result<u64, StoreError> {
+                let mut tx = self.begin_write().await?;
+                let done = sqlx::query(
+                    "UPDATE jobs SET status = 'queued', lease_owner = NULL, lease_until_ms = NULL, \
+                     lease_node = NULL, progress = 0 WHERE status = 'running' AND lease_node = $1",
+                )
+                .bind(node)
+                .execute(&mut *tx)
+                .await?;
+                if done.rows_affected() > 0 {
+                    Self::job_queued(&mut tx).await?;
+                }
+                tx.commit().await?;
+                Ok(done.rows_affected())
             }
 
             async fn heartbeat_job(
@@ -169,7 +199,7 @@ macro_rules! job_rows {
                 let now = now();
                 let done = sqlx::query(
                     "UPDATE jobs SET status = 'done', progress = 1, finished_at = $1, lease_owner = NULL, \
-                     lease_until_ms = NULL, error = NULL \
+                     lease_until_ms = NULL, lease_node = NULL, error = NULL \
                      WHERE assessment_id = $2 AND lease_owner = $3 AND status = 'running'",
                 )
                 .bind(now)
@@ -226,7 +256,7 @@ macro_rules! job_rows {
             async fn release_job(&self, job: &AssessmentId, worker: &str) -> Result<(), StoreError> {
                 let mut tx = self.begin_write().await?;
                 sqlx::query(
-                    "UPDATE jobs SET status = 'queued', lease_owner = NULL, lease_until_ms = NULL, progress = 0 \
+                    "UPDATE jobs SET status = 'queued', lease_owner = NULL, lease_until_ms = NULL, lease_node = NULL, progress = 0 \
                      WHERE assessment_id = $1 AND lease_owner = $2 AND status = 'running'",
                 )
                 .bind(job)

@@ -10,10 +10,16 @@
 
 /// Assessments and their results and decimated series.
 pub mod assessments;
+/// The audit trail of each tenant: keys, deletions, erasures, exports (ids, never labels).
+pub mod audit;
+/// `spinedose backup` / `restore`: a consistent copy of the embedded database, and putting one back.
+pub mod backup;
 /// Recording samples in the blob store: one object per recording, CRC-32C per chunk.
 pub mod blobs;
 /// `spinedose store copy`: a whole installation from one store to another, resumable and verified.
 pub mod copy;
+/// Erasure: a recording or an operator with everything stored of and derived from it.
+pub mod erasure;
 /// The idempotency rule of uploads (what makes a retry the same request).
 pub mod idempotency;
 /// The job life cycle: claim under a lease, heartbeat, complete, fail, release.
@@ -28,6 +34,8 @@ pub mod postgres;
 pub mod recordings;
 /// SQLite: WAL, `BEGIN IMMEDIATE`, migrations under a file lock, round 1's inline chunks moved out.
 pub mod sqlite;
+/// Recognising a write that failed for lack of space (507 in the HTTP layer).
+pub mod storage_full;
 /// Deleting blobs whose recording never committed.
 pub mod sweep;
 /// `--database-url`: which backend and where.
@@ -87,6 +95,8 @@ pub trait Database:
     + keys::KeyRows
     + operators::OperatorRows
     + copy::CopyRows
+    + audit::AuditRows
+    + erasure::ErasureRows
     + Send
     + Sync
     + std::fmt::Debug

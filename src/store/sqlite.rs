@@ -17,12 +17,39 @@ use std::time::Duration;
 use tokio::sync::Notify;
 use tokio::task::JoinHandle;
 
-static MIGRATOR: sqlx::migrate::Migrator = sqlx::migrate!("./migrations/sqlite");
+pub(super) static MIGRATOR: sqlx::migrate::Migrator = sqlx::migrate!("./migrations/sqlite");
 
 /// The embedded database: one file, one process writing at a time.
 #[derive(Clone, Debug)]
 pub struct SqliteDb {
     pub(super) pool: SqlitePool,
+    /// A shared lock on `<database>.open-lock` while this process has the database open: `restore`
+    /// takes it exclusively, so it never replaces a file under a running process.
+    _open: Arc<std::fs::File>,
+}
+
+/// `<database>.open-lock`.
+pub(super) fn open_lock_path(db: &Path) -> PathBuf {
+    let mut path = db.as_os_str().to_owned();
+    path.push(".open-lock");
+    PathBuf::from(path)
+}
+
+/// Takes the shared lock of [`SqliteDb::_open`] (waits while a restore holds it exclusively).
+fn lock_open(db: &Path) -> Result<std::fs::File, StoreError> {
+    let path = open_lock_path(db);
+    let err = |source| StoreError::DataDir {
+        path: path.clone(),
+        source,
+    };
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(err)?;
+    file.lock_shared().map_err(err)?;
+    Ok(file)
 }
 
 /// Holds an exclusive lock on `<database>.lock` while migrations run: sqlx takes no lock on SQLite, and
@@ -54,13 +81,19 @@ impl SqliteDb {
                 source,
             })?;
         }
+        let open_path = path.to_path_buf();
+        let open = tokio::task::spawn_blocking(move || lock_open(&open_path))
+            .await
+            .map_err(|e| StoreError::Corrupt(format!("open lock: {e}")))??;
         let options = SqliteConnectOptions::new()
             .filename(path)
             .create_if_missing(true)
             .journal_mode(SqliteJournalMode::Wal)
             .synchronous(SqliteSynchronous::Normal)
             .busy_timeout(Duration::from_secs(10))
-            .foreign_keys(true);
+            .foreign_keys(true)
+            // Deleted content is overwritten, not left in free pages: erasure means gone.
+            .pragma("secure_delete", "on");
         let pool = SqlitePoolOptions::new()
             .max_connections(8)
             .connect_with(options)
@@ -71,7 +104,10 @@ impl SqliteDb {
             .map_err(|e| StoreError::Corrupt(format!("migration lock: {e}")))??;
         MIGRATOR.run(&pool).await?;
         drop(lock);
-        Ok(Self { pool })
+        Ok(Self {
+            pool,
+            _open: Arc::new(open),
+        })
     }
 
     /// A write transaction that takes the write lock up front.

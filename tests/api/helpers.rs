@@ -166,6 +166,17 @@ impl TestApp {
         panic!("assessment {id} did not finish");
     }
 
+    /// The test's database (its own PostgreSQL database, or the SQLite file in the data directory).
+    pub fn database_url(&self) -> String {
+        match &self._pg {
+            Some(pg) => pg.url.clone(),
+            None => format!(
+                "sqlite://{}",
+                self.data_dir.path().join("spinedose.sqlite3").display()
+            ),
+        }
+    }
+
     pub async fn stop(mut self) {
         if let Some(tx) = self.stop.take() {
             let _ = tx.send(());

@@ -2,6 +2,7 @@
 //! `SPINEDOSE_TEST_BACKEND=postgres`, a real PostgreSQL database), real HTTP.
 
 mod assessments;
+mod audit;
 mod auth;
 mod curl_flow;
 mod errors;
