@@ -151,7 +151,7 @@ fn a_node_keeps_its_identity_across_restarts() {
     second.wait().unwrap();
 }
 
-/// A small soak: 60 uploads and jobs from 4 clients, the server SIGKILLed every 0.4–1.2 s.
+/// A small soak: 60 uploads and jobs from 4 clients, the server SIGKILLed every 0.3–0.9 s.
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn soak_under_random_sigkills_loses_and_doubles_nothing() {
     let env = |name: &str, default: u64| {
@@ -164,8 +164,8 @@ async fn soak_under_random_sigkills_loses_and_doubles_nothing() {
         jobs: env("SPINEDOSE_SOAK_JOBS", 60) as usize,
         distinct: 8,
         kill_every_ms: (
-            env("SPINEDOSE_SOAK_KILL_MIN_MS", 400),
-            env("SPINEDOSE_SOAK_KILL_MAX_MS", 1200),
+            env("SPINEDOSE_SOAK_KILL_MIN_MS", 300),
+            env("SPINEDOSE_SOAK_KILL_MAX_MS", 900),
         ),
         clients: env("SPINEDOSE_SOAK_CLIENTS", 4) as usize,
         seed: env("SPINEDOSE_SOAK_SEED", 18),
@@ -176,6 +176,9 @@ async fn soak_under_random_sigkills_loses_and_doubles_nothing() {
             &env("SPINEDOSE_SOAK_LEASE_S", 10).to_string(),
             "--max-attempts",
             "1000",
+            // Each job holds its lease this long before computing, so kills land while jobs run.
+            "--debug-job-delay-ms",
+            &env("SPINEDOSE_SOAK_JOB_DELAY_MS", 150).to_string(),
         ]
         .iter()
         .map(|s| s.to_string())
@@ -186,4 +189,5 @@ async fn soak_under_random_sigkills_loses_and_doubles_nothing() {
     let outcome = soak::soak(&plan, dir.path().to_path_buf(), &clean).await;
     eprintln!("{}", soak::summary(&plan, &outcome));
     assert!(outcome.kills >= 3, "only {} kills", outcome.kills);
+    assert!(outcome.interrupted >= 1, "no kill landed on a running job");
 }

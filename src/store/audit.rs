@@ -105,6 +105,24 @@ pub trait AuditRows {
 
     /// The id of an active key (the actor of a request).
     async fn key_id_for(&self, key: &str) -> Result<Option<KeyId>, StoreError>;
+
+    /// `spinedose store copy`: every tenant's events after `after`, in id order, at most `limit`.
+    async fn export_audit(
+        &self,
+        after: Option<&AuditId>,
+        limit: i64,
+    ) -> Result<Vec<(String, AuditEvent)>, StoreError>;
+
+    /// Inserts the event unless its id is there; true when inserted.
+    async fn import_audit(&self, tenant: &str, event: &AuditEvent) -> Result<bool, StoreError>;
+}
+
+/// An exported event: its tenant and the event.
+#[derive(sqlx::FromRow)]
+struct ExportRow {
+    tenant: String,
+    #[sqlx(flatten)]
+    event: AuditEvent,
 }
 
 macro_rules! audit_rows {
@@ -151,6 +169,38 @@ macro_rules! audit_rows {
                 .await?;
                 let more = rows.len() > limit as usize;
                 Ok((rows.into_iter().take(limit as usize).collect(), more))
+            }
+
+            async fn export_audit(
+                &self,
+                after: Option<&AuditId>,
+                limit: i64,
+            ) -> Result<Vec<(String, AuditEvent)>, StoreError> {
+                let rows: Vec<ExportRow> = sqlx::query_as(
+                    "SELECT tenant, id, at, actor_key_id, action, target_id FROM audit_events \
+                     WHERE ($1 IS NULL OR id > $1) ORDER BY id LIMIT $2",
+                )
+                .bind(after)
+                .bind(limit)
+                .fetch_all(&self.pool)
+                .await?;
+                Ok(rows.into_iter().map(|r| (r.tenant, r.event)).collect())
+            }
+
+            async fn import_audit(&self, tenant: &str, e: &AuditEvent) -> Result<bool, StoreError> {
+                let done = sqlx::query(
+                    "INSERT INTO audit_events (id, tenant, at, actor_key_id, action, target_id) \
+                     VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (id) DO NOTHING",
+                )
+                .bind(&e.id)
+                .bind(tenant)
+                .bind(e.at)
+                .bind(&e.actor_key_id)
+                .bind(e.action.as_str())
+                .bind(&e.target_id)
+                .execute(&self.pool)
+                .await?;
+                Ok(done.rows_affected() == 1)
             }
 
             async fn key_id_for(&self, key: &str) -> Result<Option<KeyId>, StoreError> {

@@ -67,7 +67,7 @@ pub struct AssessmentExport {
 }
 
 /// Rows of each table, for the final comparison.
-pub const COUNTED_TABLES: [&str; 9] = [
+pub const COUNTED_TABLES: [&str; 10] = [
     "api_keys",
     "operators",
     "recordings",
@@ -77,6 +77,7 @@ pub const COUNTED_TABLES: [&str; 9] = [
     "jobs",
     "assessment_results",
     "assessment_series",
+    "audit_events",
 ];
 
 /// Reading and writing whole rows for the copy.
@@ -348,6 +349,7 @@ pub struct CopyReport {
     pub samples_copied: u64,
     pub assessments_copied: u64,
     pub assessments_skipped: u64,
+    pub audit_events_copied: u64,
     /// `(table, source rows, target rows)`.
     pub counts: Vec<(&'static str, i64, i64)>,
 }
@@ -426,6 +428,19 @@ pub async fn copy_store(
                 report.assessments_copied += 1;
             } else {
                 report.assessments_skipped += 1;
+            }
+        }
+        after = Some(last);
+    }
+    let mut after: Option<crate::ids::AuditId> = None;
+    loop {
+        let events = from.export_audit(after.as_ref(), PAGE).await?;
+        let Some(last) = events.last().map(|(_, e)| e.id.clone()) else {
+            break;
+        };
+        for (tenant, event) in &events {
+            if to.import_audit(tenant, event).await? {
+                report.audit_events_copied += 1;
             }
         }
         after = Some(last);
