@@ -275,6 +275,49 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
+  /api/v1/audit:
+    get:
+      tags:
+      - audit
+      summary: 'The tenant''s audit trail, newest first: keys created and revoked, deletions, erasures, exports.'
+      operationId: list_audit
+      parameters:
+      - name: cursor
+        in: query
+        description: The previous page's `next_cursor`.
+        required: false
+        schema:
+          $ref: '#/components/schemas/AuditId'
+      - name: limit
+        in: query
+        description: Page size, 1..=500 (default 50).
+        required: false
+        schema:
+          type: integer
+          format: int32
+          maximum: 500
+          minimum: 1
+      responses:
+        '200':
+          description: One page of audit events
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Page_AuditEvent'
+        '400':
+          description: A query parameter does not parse
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /api/v1/operators:
     get:
       tags:
@@ -410,6 +453,14 @@ paths:
       - name: cascade
         in: query
         description: Also delete the recordings labelled with the operator's `external_id` and their assessments.
+        required: false
+        schema:
+          type: boolean
+      - name: erase
+        in: query
+        description: |-
+          Erase: the operator, every recording labelled with it and all stored of them (samples, results,
+          series), so nothing of it remains in the database or the blob store (implies `cascade`).
         required: false
         schema:
           type: boolean
@@ -794,6 +845,12 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '507':
+          description: No room to store it (disk, file-size limit or quota full); nothing stored before changed
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
   /api/v1/recordings/{id}:
@@ -833,7 +890,9 @@ paths:
     delete:
       tags:
       - recordings
-      summary: Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them).
+      summary: |-
+        Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them),
+        unless `erase=true`, which removes them too.
       operationId: delete_recording
       parameters:
       - name: id
@@ -842,9 +901,17 @@ paths:
         required: true
         schema:
           type: string
+      - name: erase
+        in: query
+        description: |-
+          Erase: delete the recording with its samples and every assessment of it (results, series), so
+          nothing of it remains in the database or the blob store.
+        required: false
+        schema:
+          type: boolean
       responses:
         '204':
-          description: Deleted
+          description: Deleted (erased with `erase=true`)
         '401':
           description: Missing or invalid API key
           content:
@@ -1034,6 +1101,43 @@ components:
           - type: 'null'
         status:
           $ref: '#/components/schemas/Status'
+    AuditAction:
+      type: string
+      description: What was done.
+      enum:
+      - key_created
+      - key_revoked
+      - recording_deleted
+      - recording_erased
+      - operator_deleted
+      - operator_erased
+      - days_exported
+    AuditEvent:
+      type: object
+      description: One audit event.
+      required:
+      - id
+      - at
+      - action
+      - target_id
+      properties:
+        action:
+          $ref: '#/components/schemas/AuditAction'
+        actor_key_id:
+          oneOf:
+          - $ref: '#/components/schemas/KeyId'
+            description: The API key that acted; absent for the command line (`spinedose keys`).
+          - type: 'null'
+        at:
+          $ref: '#/components/schemas/Timestamp'
+        id:
+          $ref: '#/components/schemas/AuditId'
+        target_id:
+          type: string
+          description: The id of the key, recording or operator acted on.
+    AuditId:
+      type: string
+      format: uuid
     Axis:
       type: string
       description: 'ISO 2631-1 basicentric seat axes: x fore-aft, y lateral, z vertical (positive up).'
@@ -1774,6 +1878,9 @@ components:
         sex:
           $ref: '#/components/schemas/Sex'
           description: The Annex C reference subject.
+    KeyId:
+      type: string
+      format: uuid
     Labels:
       type: object
       description: Labels a client attaches to a recording.
@@ -2115,6 +2222,42 @@ components:
           - string
           - 'null'
           description: Pass as `cursor` to get the next page; absent on the last page.
+    Page_AuditEvent:
+      type: object
+      description: Cursor pagination envelope.
+      required:
+      - items
+      properties:
+        items:
+          type: array
+          items:
+            type: object
+            description: One audit event.
+            required:
+            - id
+            - at
+            - action
+            - target_id
+            properties:
+              action:
+                $ref: '#/components/schemas/AuditAction'
+              actor_key_id:
+                oneOf:
+                - $ref: '#/components/schemas/KeyId'
+                  description: The API key that acted; absent for the command line (`spinedose keys`).
+                - type: 'null'
+              at:
+                $ref: '#/components/schemas/Timestamp'
+              id:
+                $ref: '#/components/schemas/AuditId'
+              target_id:
+                type: string
+                description: The id of the key, recording or operator acted on.
+        next_cursor:
+          type:
+          - string
+          - 'null'
+          description: Pass as `cursor` to get the next page; absent on the last page.
     Page_OperatorView:
       type: object
       description: Cursor pagination envelope.
@@ -2352,6 +2495,7 @@ components:
       - attempts_exhausted
       - corrupt_samples
       - not_ready
+      - insufficient_storage
       - internal
     Readiness:
       type: object
@@ -2917,5 +3061,7 @@ tags:
   description: Assessments (durable jobs), reports, series and plots
 - name: operators
   description: Operators, their days and working lives
+- name: audit
+  description: The tenant's audit trail (ids, never labels)
 - name: operations
   description: Health, readiness and metrics
