@@ -16,6 +16,7 @@ trap '[ -n "$server" ] && kill -9 "$server" 2>/dev/null; rm -rf "$work"' EXIT
 
 start() { # start DATA_DIR EXTRA... ; sets $server and $url
   local dir=$1; shift
+  rm -f "$work/stdout"
   "$BIN" serve --bind 127.0.0.1:0 --data-dir "$dir" --workers 1 "$@" > "$work/stdout" 2> /dev/null &
   server=$!
   for _ in $(seq 1 200); do grep -q "listening on" "$work/stdout" 2>/dev/null && break; sleep 0.05; done

@@ -22,8 +22,7 @@ impl std::str::FromStr for NodeId {
     type Err = InvalidNodeId;
     fn from_str(s: &str) -> Result<Self, InvalidNodeId> {
         let ok = (1..=64).contains(&s.len())
-            && s
-                .bytes()
+            && s.bytes()
                 .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'_' | b'-'));
         if ok {
             Ok(Self(s.to_owned()))
@@ -83,7 +82,10 @@ impl NodeIdentity {
             .map_err(err(&lock_path))?;
         if lock.try_lock().is_err() {
             let id = NodeId::random();
-            tracing::warn!(node = id.as_str(), "another live process holds this data directory's node identity; running under a fresh one");
+            tracing::warn!(
+                node = id.as_str(),
+                "another live process holds this data directory's node identity; running under a fresh one"
+            );
             return Ok(Self {
                 id,
                 reclaims: false,
@@ -92,10 +94,13 @@ impl NodeIdentity {
         }
         let path = data_dir.join("node-id");
         let id = match std::fs::read_to_string(&path) {
-            Ok(text) => text.trim().parse().map_err(|e: InvalidNodeId| IdentityError {
-                path: path.clone(),
-                source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
-            })?,
+            Ok(text) => text
+                .trim()
+                .parse()
+                .map_err(|e: InvalidNodeId| IdentityError {
+                    path: path.clone(),
+                    source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+                })?,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 let id = NodeId::random();
                 let tmp = data_dir.join("node-id.tmp");

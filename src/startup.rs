@@ -3,15 +3,15 @@
 //! (else release them to the queue), close the database.
 
 use crate::config::ServeConfig;
-use crate::http::error::{panic_response, render_problems};
 use crate::http::audit::audit_trail;
+use crate::http::error::{panic_response, render_problems};
 use crate::http::headers::security_headers;
 use crate::http::openapi::{api_router, ops_router};
 use crate::http::ops::track_latency;
 use crate::http::{ApiContext, static_files};
 use crate::jobs::queue::Queue;
-use crate::node::NodeIdentity;
 use crate::jobs::worker::{Compute, WorkerContext, core_compute, spawn_pool};
+use crate::node::NodeIdentity;
 use crate::store::sweep::spawn_sweeper;
 use crate::store::{Store, StoreError};
 use axum::Router;
@@ -212,7 +212,9 @@ impl Application {
                     node = self.node.id.as_str(),
                     "requeued the jobs this node held when it last stopped"
                 ),
-                Err(e) => tracing::error!(error = %e, "requeuing this node's jobs failed; they wait for their leases"),
+                Err(e) => {
+                    tracing::error!(error = %e, "requeuing this node's jobs failed; they wait for their leases")
+                }
             }
         }
         if role.runs_jobs() {

@@ -49,7 +49,12 @@ async fn upload(client: &reqwest::Client, address: &str, key: &str, amp: f64) ->
     v["id"].as_str().expect("stored").to_owned()
 }
 
-async fn assess(client: &reqwest::Client, address: &str, key: &str, rec: &str) -> serde_json::Value {
+async fn assess(
+    client: &reqwest::Client,
+    address: &str,
+    key: &str,
+    rec: &str,
+) -> serde_json::Value {
     let v: serde_json::Value = client
         .post(format!("{address}/api/v1/assessments"))
         .bearer_auth(key)
@@ -126,7 +131,10 @@ async fn backup_while_serving_then_restore_serves_the_same_reports() {
     assert!(ok, "backup while serving: {stderr}");
     stop.store(true, Ordering::Relaxed);
     writer.await.unwrap();
-    assert!(written.load(Ordering::Relaxed) >= 2, "writes ran during the backup");
+    assert!(
+        written.load(Ordering::Relaxed) >= 2,
+        "writes ran during the backup"
+    );
     // A second backup to the same file is refused: a backup never overwrites.
     let (ok, stderr) = spinedose(&["backup", "--data-dir", s(a.path()), "--to", s(&backup)]);
     assert!(!ok && stderr.contains("exists"), "{stderr}");
@@ -139,12 +147,20 @@ async fn backup_while_serving_then_restore_serves_the_same_reports() {
     let (ok, stderr) = spinedose(&["restore", "--data-dir", s(b.path()), "--from", s(&backup)]);
     assert!(ok, "restore: {stderr}");
     let (ok, stderr) = spinedose(&["restore", "--data-dir", s(b.path()), "--from", s(&backup)]);
-    assert!(!ok && stderr.contains("--force"), "an existing database needs --force: {stderr}");
+    assert!(
+        !ok && stderr.contains("--force"),
+        "an existing database needs --force: {stderr}"
+    );
 
     let (mut restored, address) = spawn_serve(&["--data-dir", s(b.path()), "--workers", "1"], &[]);
     // The running server holds the database open: even --force is refused.
     let (ok, stderr) = spinedose(&[
-        "restore", "--data-dir", s(b.path()), "--from", s(&backup), "--force",
+        "restore",
+        "--data-dir",
+        s(b.path()),
+        "--from",
+        s(&backup),
+        "--force",
     ]);
     assert!(!ok && stderr.contains("running"), "{stderr}");
     for view in &done {
@@ -159,7 +175,10 @@ async fn backup_while_serving_then_restore_serves_the_same_reports() {
             .await
             .unwrap();
         assert_eq!(again["status"], "done");
-        assert_eq!(again["report"], view["report"], "assessment {id} after restore");
+        assert_eq!(
+            again["report"], view["report"],
+            "assessment {id} after restore"
+        );
     }
     // Every restored recording's samples are there (the blob copy): the newest, written during the
     // backup, is assessed on the restored server.
@@ -185,10 +204,17 @@ async fn backup_while_serving_then_restore_serves_the_same_reports() {
 fn restore_refuses_what_is_not_a_spinedose_database() {
     let dir = tempfile::tempdir().unwrap();
     let text = dir.path().join("notes.txt");
-    std::fs::write(&text, "not a database at all, but long enough to look like one maybe").unwrap();
+    std::fs::write(
+        &text,
+        "not a database at all, but long enough to look like one maybe",
+    )
+    .unwrap();
     let target = dir.path().join("data");
     let (ok, stderr) = spinedose(&["restore", "--data-dir", s(&target), "--from", s(&text)]);
-    assert!(!ok && stderr.contains("not a spinedose database"), "{stderr}");
+    assert!(
+        !ok && stderr.contains("not a spinedose database"),
+        "{stderr}"
+    );
     assert!(!target.join("spinedose.sqlite3").exists());
 
     // A SQLite file without spinedose's migrations.

@@ -3,8 +3,6 @@
 //! a small soak (uploads and jobs under random SIGKILLs: nothing lost, nothing doubled, every report equal
 //! to a clean run's; `scripts/soak.sh` runs the big one). Real binary, real SQLite file, real HTTP.
 
-// Not every test of this file polls through the shared helper.
-#[allow(dead_code)]
 #[path = "support/serve.rs"]
 mod serve;
 #[path = "support/soak.rs"]
@@ -110,7 +108,10 @@ async fn sigkill_during_a_job_then_restart_finishes_it_once() {
     eprintln!("restart → the interrupted job done: {recovery_s:.2} s (lease 20 s)");
     // The lease the first life took runs 20 s from its last heartbeat: finishing well within it means the
     // restarted node requeued the job itself.
-    assert!(recovery_s < 10.0, "recovered after {recovery_s:.1} s: the lease was waited out");
+    assert!(
+        recovery_s < 10.0,
+        "recovered after {recovery_s:.1} s: the lease was waited out"
+    );
     assert_eq!(last["attempts"], 2, "claimed once by each process");
     assert!(last["report"]["iso2631_5"]["s_ed_mpa"].as_f64().unwrap() > 0.0);
     // SIGTERM: a graceful shutdown, exit status 0.
@@ -146,7 +147,10 @@ fn a_node_keeps_its_identity_across_restarts() {
     first.kill().unwrap();
     first.wait().unwrap();
     let (mut second, _) = start(dir.path(), &[]);
-    assert_eq!(std::fs::read_to_string(dir.path().join("node-id")).unwrap(), id);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("node-id")).unwrap(),
+        id
+    );
     second.kill().unwrap();
     second.wait().unwrap();
 }

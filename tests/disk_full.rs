@@ -24,7 +24,12 @@ fn raw_recording(samples: usize, rate_hz: usize) -> Vec<u8> {
     out
 }
 
-async fn upload(client: &reqwest::Client, address: &str, key: &str, body: Vec<u8>) -> reqwest::Response {
+async fn upload(
+    client: &reqwest::Client,
+    address: &str,
+    key: &str,
+    body: Vec<u8>,
+) -> reqwest::Response {
     client
         .post(format!("{address}/api/v1/recordings?sample_rate_hz=400"))
         .bearer_auth(key)
@@ -35,7 +40,12 @@ async fn upload(client: &reqwest::Client, address: &str, key: &str, body: Vec<u8
         .expect("upload answered")
 }
 
-async fn assess(client: &reqwest::Client, address: &str, key: &str, rec: &str) -> serde_json::Value {
+async fn assess(
+    client: &reqwest::Client,
+    address: &str,
+    key: &str,
+    rec: &str,
+) -> serde_json::Value {
     let queued: serde_json::Value = client
         .post(format!("{address}/api/v1/assessments"))
         .bearer_auth(key)
@@ -119,7 +129,10 @@ async fn a_write_past_the_space_left_is_507_and_damages_nothing() {
         .unwrap();
     assert_eq!(again["report"], before["report"]);
     let rerun = assess(&client, &address, &key, &kept_id).await;
-    assert_eq!(rerun["status"], "done", "the stored samples still load: {rerun}");
+    assert_eq!(
+        rerun["status"], "done",
+        "the stored samples still load: {rerun}"
+    );
     assert_eq!(rerun["report"], before["report"]);
     let r = upload(&client, &address, &key, small).await;
     assert_eq!(r.status(), 201, "a write that fits is accepted");

@@ -126,7 +126,7 @@ async fn the_embedded_default_moves_into_postgres_and_keeps_its_keys_and_results
         String::from_utf8_lossy(&first.stderr)
     );
     let table = counts(&first);
-    assert_eq!(table.len(), 9, "{table:?}");
+    assert_eq!(table.len(), 10, "{table:?}");
     for (name, source, target) in &table {
         assert_eq!(source, target, "{name}");
     }

@@ -384,7 +384,12 @@ async fn keys(store: StoreArgs, command: KeysCommand) -> ExitCode {
                 eprintln!("created key {} for tenant {}", info.id, info.tenant);
                 println!("{key}");
                 store
-                    .record_audit(&info.tenant, None, AuditAction::KeyCreated, info.id.as_str())
+                    .record_audit(
+                        &info.tenant,
+                        None,
+                        AuditAction::KeyCreated,
+                        info.id.as_str(),
+                    )
                     .await
                     .map(|()| true)
             }

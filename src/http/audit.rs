@@ -48,7 +48,9 @@ pub async fn list_audit(
         .store
         .list_audit(&tenant, q.cursor.as_ref(), q.limit.unwrap_or(50))
         .await?;
-    let next_cursor = more.then(|| items.last().map(|e| e.id.to_string())).flatten();
+    let next_cursor = more
+        .then(|| items.last().map(|e| e.id.to_string()))
+        .flatten();
     Ok(Json(Page { items, next_cursor }))
 }
 
@@ -110,7 +112,10 @@ pub async fn audit_trail(State(ctx): State<ApiContext>, request: Request, next: 
         .headers()
         .get(header::AUTHORIZATION)
         .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.strip_prefix("Bearer ").or_else(|| v.strip_prefix("bearer ")))
+        .and_then(|v| {
+            v.strip_prefix("Bearer ")
+                .or_else(|| v.strip_prefix("bearer "))
+        })
         .map(|k| k.trim().to_owned());
     // The actor is looked up before the act: a request that revokes nothing still names a live key.
     let actor = match &key {
@@ -126,16 +131,16 @@ pub async fn audit_trail(State(ctx): State<ApiContext>, request: Request, next: 
         .headers()
         .get(header::CONTENT_TYPE)
         .is_some_and(|v| v.as_bytes().starts_with(b"text/csv"));
-    let counts = response.status().is_success()
-        && (action != AuditAction::DaysExported || exported_csv);
-    if let (true, Some(tenant)) = (counts, tenant) {
-        if let Err(e) = ctx
+    let counts =
+        response.status().is_success() && (action != AuditAction::DaysExported || exported_csv);
+    if counts
+        && let Some(tenant) = tenant
+        && let Err(e) = ctx
             .store
             .record_audit(&tenant, actor.as_ref(), action, &target)
             .await
-        {
-            tracing::error!(error = %e, action = action.as_str(), "writing the audit trail failed");
-        }
+    {
+        tracing::error!(error = %e, action = action.as_str(), "writing the audit trail failed");
     }
     response
 }
@@ -149,7 +154,10 @@ mod tests {
         let r = "/api/v1/recordings/{id}";
         let o = "/api/v1/operators/{id}";
         let d = "/api/v1/operators/{id}/days";
-        assert_eq!(audited(&Method::DELETE, r, None), Some(AuditAction::RecordingDeleted));
+        assert_eq!(
+            audited(&Method::DELETE, r, None),
+            Some(AuditAction::RecordingDeleted)
+        );
         assert_eq!(
             audited(&Method::DELETE, r, Some("erase=true")),
             Some(AuditAction::RecordingErased)
@@ -162,7 +170,10 @@ mod tests {
             audited(&Method::DELETE, o, Some("erase=false")),
             Some(AuditAction::OperatorDeleted)
         );
-        assert_eq!(audited(&Method::GET, d, None), Some(AuditAction::DaysExported));
+        assert_eq!(
+            audited(&Method::GET, d, None),
+            Some(AuditAction::DaysExported)
+        );
         assert_eq!(audited(&Method::GET, r, None), None);
     }
 }

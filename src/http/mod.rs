@@ -1,10 +1,10 @@
 //! The HTTP layer. Handlers take `State<ApiContext>` and a [`auth::Tenant`], return `Result<_, ApiError>`,
 //! and are registered with utoipa-axum so the OpenAPI document is generated from the same code.
 
-/// `GET /api/v1/audit` and the middleware that writes the audit trail.
-pub mod audit;
 /// Assessments: submit (a queued job), get with progress and report, list, series.
 pub mod assessments;
+/// `GET /api/v1/audit` and the middleware that writes the audit trail.
+pub mod audit;
 /// Bearer API key authentication and the request's tenant.
 pub mod auth;
 /// `ApiError` and the single place errors become problem+json.

@@ -437,7 +437,10 @@ pub async fn delete(
     Query(q): Query<DeleteOperatorQuery>,
 ) -> Result<StatusCode, ApiError> {
     if q.erase {
-        let erased = ctx.store.erase_operator(&tenant, &operator_id(&id)?).await?;
+        let erased = ctx
+            .store
+            .erase_operator(&tenant, &operator_id(&id)?)
+            .await?;
         return super::audit::erased(erased, Missing::Operator);
     }
     match ctx

@@ -478,7 +478,10 @@ pub async fn delete_recording(
     Query(q): Query<DeleteRecordingQuery>,
 ) -> Result<StatusCode, ApiError> {
     if q.erase {
-        let erased = ctx.store.erase_recording(&tenant, &recording_id(&id)?).await?;
+        let erased = ctx
+            .store
+            .erase_recording(&tenant, &recording_id(&id)?)
+            .await?;
         return super::audit::erased(erased, Missing::Recording);
     }
     match ctx

@@ -126,11 +126,12 @@ pub async fn verify(path: &Path) -> Result<BackupSummary, BackupError> {
         if integrity != "ok" {
             return Err(not(format!("integrity check: {integrity}")));
         }
-        let applied: Vec<(i64, Vec<u8>, bool)> =
-            sqlx::query_as("SELECT version, checksum, success FROM _sqlx_migrations ORDER BY version")
-                .fetch_all(&mut conn)
-                .await
-                .map_err(|e| not(format!("no migration table: {e}")))?;
+        let applied: Vec<(i64, Vec<u8>, bool)> = sqlx::query_as(
+            "SELECT version, checksum, success FROM _sqlx_migrations ORDER BY version",
+        )
+        .fetch_all(&mut conn)
+        .await
+        .map_err(|e| not(format!("no migration table: {e}")))?;
         for (version, checksum, success) in &applied {
             let known = MIGRATOR.iter().find(|m| m.version == *version);
             match known {
@@ -140,7 +141,9 @@ pub async fn verify(path: &Path) -> Result<BackupSummary, BackupError> {
                     )));
                 }
                 Some(m) if m.checksum.as_ref() != checksum.as_slice() => {
-                    return Err(not(format!("migration {version} differs from this binary's")));
+                    return Err(not(format!(
+                        "migration {version} differs from this binary's"
+                    )));
                 }
                 Some(_) if !success => {
                     return Err(not(format!("migration {version} did not complete")));

@@ -61,10 +61,12 @@ mod tests {
 
     #[test]
     fn a_full_disk_is_recognised_through_the_error_chain() {
-        let full = |errno| StoreError::Blob(BlobError::Io {
-            path: "/x".into(),
-            source: std::io::Error::from_raw_os_error(errno),
-        });
+        let full = |errno| {
+            StoreError::Blob(BlobError::Io {
+                path: "/x".into(),
+                source: std::io::Error::from_raw_os_error(errno),
+            })
+        };
         assert!(full(28).is_storage_full(), "ENOSPC");
         assert!(full(27).is_storage_full(), "EFBIG");
         assert!(!full(13).is_storage_full(), "EACCES is not a full disk");

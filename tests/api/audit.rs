@@ -89,13 +89,12 @@ async fn occurrences(app: &TestApp, needle: &str, except: &[&str]) -> Vec<String
 
 /// Whether the SQLite files (database and WAL) hold `needle`'s bytes anywhere.
 fn in_sqlite_files(app: &TestApp, needle: &str) -> bool {
-    ["spinedose.sqlite3", "spinedose.sqlite3-wal"].iter().any(|f| {
-        std::fs::read(app.data_dir.path().join(f)).is_ok_and(|bytes| {
-            bytes
-                .windows(needle.len())
-                .any(|w| w == needle.as_bytes())
+    ["spinedose.sqlite3", "spinedose.sqlite3-wal"]
+        .iter()
+        .any(|f| {
+            std::fs::read(app.data_dir.path().join(f))
+                .is_ok_and(|bytes| bytes.windows(needle.len()).any(|w| w == needle.as_bytes()))
         })
-    })
 }
 
 /// Every file path under the blob directory.
@@ -157,7 +156,10 @@ async fn erasing_an_operator_leaves_nothing_of_it_and_is_audited_without_labels(
     assert_eq!(csv.status(), 200);
     // The scan finds what is there (it could fail): before the erasure, labels and ids are found.
     for needle in [LABEL, VEHICLE, rec1.as_str(), a1.as_str(), op.as_str()] {
-        assert!(!occurrences(&app, needle, &[]).await.is_empty(), "{needle} before");
+        assert!(
+            !occurrences(&app, needle, &[]).await.is_empty(),
+            "{needle} before"
+        );
     }
     assert!(blob_files(&app).iter().any(|f| f.contains(&rec1)));
 
@@ -176,15 +178,37 @@ async fn erasing_an_operator_leaves_nothing_of_it_and_is_audited_without_labels(
     assert!(left.is_empty(), "operator id remains in {left:?}");
     if !on_postgres() {
         for needle in [LABEL, VEHICLE, &rec1, &a1] {
-            assert!(!in_sqlite_files(&app, needle), "{needle}'s bytes remain in the SQLite files");
+            assert!(
+                !in_sqlite_files(&app, needle),
+                "{needle}'s bytes remain in the SQLite files"
+            );
         }
-        assert!(in_sqlite_files(&app, KEPT), "the scan of the files finds what is kept");
+        assert!(
+            in_sqlite_files(&app, KEPT),
+            "the scan of the files finds what is kept"
+        );
     }
     let blobs = blob_files(&app);
-    assert!(!blobs.iter().any(|f| f.contains(&rec1) || f.contains(&rec2)), "{blobs:?}");
-    assert!(blobs.iter().any(|f| f.contains(&kept_rec)), "the other operator's samples stay");
-    assert_eq!(occurrences(&app, KEPT, &[]).await.is_empty(), false);
-    problem(app.get(&format!("/api/v1/recordings/{rec1}")).send().await.unwrap(), 404).await;
+    assert!(
+        !blobs.iter().any(|f| f.contains(&rec1) || f.contains(&rec2)),
+        "{blobs:?}"
+    );
+    assert!(
+        blobs.iter().any(|f| f.contains(&kept_rec)),
+        "the other operator's samples stay"
+    );
+    assert!(
+        !occurrences(&app, KEPT, &[]).await.is_empty(),
+        "the other operator stays"
+    );
+    problem(
+        app.get(&format!("/api/v1/recordings/{rec1}"))
+            .send()
+            .await
+            .unwrap(),
+        404,
+    )
+    .await;
 
     let trail = audit(&app, &app.api_key, "").await;
     let text = trail.to_string();
@@ -206,7 +230,10 @@ async fn erasing_an_operator_leaves_nothing_of_it_and_is_audited_without_labels(
 async fn erasing_a_recording_takes_its_assessments_and_plain_deletes_are_audited_per_tenant() {
     let app = spawn_app().await;
     let (rec, a) = assessed(&app, "?vehicle_id=veh-r-3b8e").await;
-    let refused = delete(&app, &format!("/api/v1/recordings/{rec}")).send().await.unwrap();
+    let refused = delete(&app, &format!("/api/v1/recordings/{rec}"))
+        .send()
+        .await
+        .unwrap();
     assert_eq!(problem(refused, 409).await["code"], "recording_in_use");
     let r = delete(&app, &format!("/api/v1/recordings/{rec}?erase=true"))
         .send()
@@ -218,32 +245,56 @@ async fn erasing_a_recording_takes_its_assessments_and_plain_deletes_are_audited
         assert!(left.is_empty(), "{needle} remains in {left:?}");
     }
     assert!(!blob_files(&app).iter().any(|f| f.contains(&rec)));
-    problem(app.get(&format!("/api/v1/assessments/{a}")).send().await.unwrap(), 404).await;
-    let again = delete(&app, &format!("/api/v1/recordings/{rec}?erase=true")).send().await.unwrap();
+    problem(
+        app.get(&format!("/api/v1/assessments/{a}"))
+            .send()
+            .await
+            .unwrap(),
+        404,
+    )
+    .await;
+    let again = delete(&app, &format!("/api/v1/recordings/{rec}?erase=true"))
+        .send()
+        .await
+        .unwrap();
     problem(again, 404).await;
 
     // A plain delete of a recording without assessments.
     let plain = app
         .upload_ok(json_recording(4000, 400.0), "application/json", "")
         .await;
-    let r = delete(&app, &format!("/api/v1/recordings/{plain}")).send().await.unwrap();
+    let r = delete(&app, &format!("/api/v1/recordings/{plain}"))
+        .send()
+        .await
+        .unwrap();
     assert_eq!(r.status(), 204);
 
     let trail = audit(&app, &app.api_key, "?limit=1").await;
     let first = &trail["items"][0];
     assert_eq!(first["action"], "recording_deleted", "{trail}");
     assert_eq!(first["target_id"], plain.as_str());
-    let cursor = trail["next_cursor"].as_str().expect("a second page").to_owned();
+    let cursor = trail["next_cursor"]
+        .as_str()
+        .expect("a second page")
+        .to_owned();
     let next = audit(&app, &app.api_key, &format!("?limit=1&cursor={cursor}")).await;
     assert_eq!(next["items"][0]["action"], "recording_erased");
     assert_eq!(next["items"][0]["target_id"], rec.as_str());
-    assert!(next["next_cursor"].is_null(), "the 404 was not audited: {next}");
+    assert!(
+        next["next_cursor"].is_null(),
+        "the 404 was not audited: {next}"
+    );
 
     // Another tenant sees none of it.
     let (_, other_key) = app.store.create_key("other-tenant").await.unwrap();
     let theirs = audit(&app, &other_key, "").await;
     assert_eq!(theirs["items"].as_array().unwrap().len(), 0, "{theirs}");
-    let unauth = app.client.get(app.url("/api/v1/audit")).send().await.unwrap();
+    let unauth = app
+        .client
+        .get(app.url("/api/v1/audit"))
+        .send()
+        .await
+        .unwrap();
     problem(unauth, 401).await;
     app.stop().await;
 }

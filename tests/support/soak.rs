@@ -48,7 +48,11 @@ pub fn waveform(variant: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity(n * 12);
     for k in 0..n {
         let t = k as f64 / rate_hz as f64;
-        let shock = if k % (rate_hz * 2) < 8 { 6.0 * amp } else { 0.0 };
+        let shock = if k % (rate_hz * 2) < 8 {
+            6.0 * amp
+        } else {
+            0.0
+        };
         let z = 9.81 + amp * (2.0 * std::f64::consts::PI * f_hz * t).sin() + shock;
         let x = 0.3 * amp * (2.0 * std::f64::consts::PI * 2.0 * t).sin();
         for v in [x, 0.1 * amp, z] {
@@ -77,7 +81,13 @@ fn serve(data_dir: &Path, args: &[String]) -> (Child, String) {
 }
 
 /// Uploads `i` (retrying with one Idempotency-Key until stored) and returns its recording id.
-async fn upload(client: &reqwest::Client, target: &Target, key: &str, i: usize, body: &[u8]) -> String {
+async fn upload(
+    client: &reqwest::Client,
+    target: &Target,
+    key: &str,
+    i: usize,
+    body: &[u8],
+) -> String {
     loop {
         let sent = client
             .post(format!("{}/api/v1/recordings?{RATE_QUERY}", target.get()))
@@ -91,10 +101,10 @@ async fn upload(client: &reqwest::Client, target: &Target, key: &str, i: usize, 
         if let Ok(r) = sent {
             let status = r.status();
             if status.is_success() {
-                if let Ok(v) = r.json::<serde_json::Value>().await {
-                    if let Some(id) = v["id"].as_str() {
-                        return id.to_owned();
-                    }
+                if let Ok(v) = r.json::<serde_json::Value>().await
+                    && let Some(id) = v["id"].as_str()
+                {
+                    return id.to_owned();
                 }
             } else {
                 // The server going down answers 5xx at worst; a concurrency limit 429.
@@ -116,7 +126,9 @@ async fn assess(client: &reqwest::Client, target: &Target, key: &str, recording:
         let address = target.get();
         if uncertain {
             let listed = client
-                .get(format!("{address}/api/v1/assessments?recording_id={recording}"))
+                .get(format!(
+                    "{address}/api/v1/assessments?recording_id={recording}"
+                ))
                 .bearer_auth(key)
                 .timeout(Duration::from_secs(10))
                 .send()
@@ -130,7 +142,11 @@ async fn assess(client: &reqwest::Client, target: &Target, key: &str, recording:
                 continue;
             };
             let items = page["items"].as_array().cloned().unwrap_or_default();
-            assert!(items.len() <= 1, "recording {recording}: {} assessments", items.len());
+            assert!(
+                items.len() <= 1,
+                "recording {recording}: {} assessments",
+                items.len()
+            );
             if let Some(id) = items.first().and_then(|a| a["id"].as_str()) {
                 return id.to_owned();
             }
@@ -198,10 +214,10 @@ async fn until_finished(
     for id in ids {
         loop {
             let url = format!("{}/api/v1/assessments/{id}", target.get());
-            if let Some(v) = get_json(client, &url, key).await {
-                if v["status"] == "done" || v["status"] == "failed" {
-                    break;
-                }
+            if let Some(v) = get_json(client, &url, key).await
+                && (v["status"] == "done" || v["status"] == "failed")
+            {
+                break;
             }
             tokio::time::sleep(Duration::from_millis(20)).await;
         }
@@ -220,9 +236,18 @@ pub async fn clean_reports(plan: &SoakPlan) -> Vec<serde_json::Value> {
     for v in 0..plan.distinct {
         let rec = upload(&client, &target, &key, v, &waveform(v)).await;
         let id = assess(&client, &target, &key, &rec).await;
-        until_finished(&client, &target, &key, std::slice::from_ref(&id), Instant::now()).await;
+        until_finished(
+            &client,
+            &target,
+            &key,
+            std::slice::from_ref(&id),
+            Instant::now(),
+        )
+        .await;
         let url = format!("{}/api/v1/assessments/{id}", target.get());
-        let view = get_json(&client, &url, &key).await.expect("the clean assessment");
+        let view = get_json(&client, &url, &key)
+            .await
+            .expect("the clean assessment");
         assert_eq!(view["status"], "done", "{view}");
         reports.push(view["report"].clone());
     }
@@ -316,11 +341,18 @@ pub async fn soak(plan: &SoakPlan, data_dir: PathBuf, clean: &[serde_json::Value
     // Every submission's assessment is done, once, with the clean run's report.
     let mut by_recording = HashMap::new();
     for (i, rec, id) in &submitted {
-        assert!(by_recording.insert(rec.clone(), *i).is_none(), "recording {rec} returned twice");
+        assert!(
+            by_recording.insert(rec.clone(), *i).is_none(),
+            "recording {rec} returned twice"
+        );
         let url = format!("{}/api/v1/assessments/{id}", target.get());
         let view = get_json(&client, &url, &key).await.expect("the assessment");
         assert_eq!(view["status"], "done", "job {i}: {view}");
-        assert_eq!(view["report"], clean[i % plan.distinct], "job {i}'s report differs from the clean run");
+        assert_eq!(
+            view["report"],
+            clean[i % plan.distinct],
+            "job {i}'s report differs from the clean run"
+        );
         let attempts = view["attempts"].as_i64().unwrap_or(0);
         outcome.attempts_max = outcome.attempts_max.max(attempts);
         outcome.attempts_total += attempts;
@@ -339,18 +371,39 @@ pub async fn soak(plan: &SoakPlan, data_dir: PathBuf, clean: &[serde_json::Value
     .expect("the soak's database");
     let count = |sql: &'static str| {
         let pool = pool.clone();
-        async move { sqlx::query_scalar::<_, i64>(sql).fetch_one(&pool).await.expect(sql) }
+        async move {
+            sqlx::query_scalar::<_, i64>(sql)
+                .fetch_one(&pool)
+                .await
+                .expect(sql)
+        }
     };
     let jobs = plan.jobs as i64;
-    assert_eq!(count("SELECT COUNT(*) FROM recordings").await, jobs, "recordings");
-    assert_eq!(count("SELECT COUNT(*) FROM assessments").await, jobs, "assessments");
-    assert_eq!(count("SELECT COUNT(*) FROM assessment_results").await, jobs, "results");
+    assert_eq!(
+        count("SELECT COUNT(*) FROM recordings").await,
+        jobs,
+        "recordings"
+    );
+    assert_eq!(
+        count("SELECT COUNT(*) FROM assessments").await,
+        jobs,
+        "assessments"
+    );
+    assert_eq!(
+        count("SELECT COUNT(*) FROM assessment_results").await,
+        jobs,
+        "results"
+    );
     assert_eq!(
         count("SELECT COUNT(DISTINCT assessment_id) FROM assessment_results").await,
         jobs,
         "one result per assessment"
     );
-    assert_eq!(count("SELECT COUNT(*) FROM jobs WHERE status = 'done'").await, jobs, "jobs done");
+    assert_eq!(
+        count("SELECT COUNT(*) FROM jobs WHERE status = 'done'").await,
+        jobs,
+        "jobs done"
+    );
     pool.close().await;
     outcome.elapsed_s = started.elapsed().as_secs_f64();
     outcome
