@@ -57,5 +57,12 @@ async fn create_prints_the_key_alone_and_revoke_disables_it() {
         .await
         .unwrap();
     assert_eq!(store.tenant_for_key(key).await.unwrap(), None);
+    // Both acts are in the tenant's audit trail, by the command line (no actor key), newest first.
+    let (events, _) = store.list_audit("acme", None, 50).await.unwrap();
+    let acts: Vec<_> = events
+        .iter()
+        .map(|e| (e.action.as_str(), e.target_id.as_str(), e.actor_key_id.is_none()))
+        .collect();
+    assert_eq!(acts, [("key_revoked", id, true), ("key_created", id, true)]);
     store.close().await;
 }
