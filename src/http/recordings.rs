@@ -448,18 +448,21 @@ pub async fn list_recordings(
     Ok(Json(Page { items, next_cursor }))
 }
 
-/// `DELETE /api/v1/recordings/{id}?erase=true`.
+/// Whether a delete takes the recording's assessments with it, or erases everything of it.
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct DeleteRecordingQuery {
-    /// Erase: delete the recording with its samples and every assessment of it (results, series), so
-    /// nothing of it remains in the database or the blob store.
+    /// Also delete its assessments (results, series); refused while one is queued or running.
+    #[serde(default)]
+    pub cascade: bool,
+    /// Erase: delete the recording with its samples and every assessment of it (results, series, even
+    /// queued or running ones), so nothing of it remains in the database or the blob store.
     #[serde(default)]
     pub erase: bool,
 }
 
-/// Delete a recording. Refused with 409 while assessments refer to it (delete is not cascaded to them),
-/// unless `erase=true`, which removes them too.
+/// Delete a recording. Refused with 409 while assessments refer to it, unless `cascade=true` (the
+/// operator's days no longer count it) or `erase=true` (nothing of it remains).
 #[utoipa::path(
     delete, path = "/api/v1/recordings/{id}", tag = "recordings",
     params(("id" = String, Path, description = "Recording id"), DeleteRecordingQuery),
@@ -467,7 +470,7 @@ pub struct DeleteRecordingQuery {
         (status = 204, description = "Deleted (erased with `erase=true`)"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
-        (status = 409, description = "Assessments refer to the recording", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "Assessments refer to the recording (`recording_in_use`), or with `cascade` one is queued or running (`recording_busy`)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
@@ -486,11 +489,12 @@ pub async fn delete_recording(
     }
     match ctx
         .store
-        .delete_recording(&tenant, &recording_id(&id)?)
+        .delete_recording(&tenant, &recording_id(&id)?, q.cascade)
         .await?
     {
         Deleted::Yes => Ok(StatusCode::NO_CONTENT),
         Deleted::NotFound => Err(ApiError::NotFound(Missing::Recording)),
         Deleted::InUse(n) => Err(ApiError::RecordingInUse { n }),
+        Deleted::Busy(n) => Err(ApiError::RecordingBusy { n }),
     }
 }
