@@ -11,23 +11,11 @@
 use super::blobs::BlobError;
 use super::operators::OperatorDeleted;
 use super::postgres::PgDb;
+use super::recordings::RECORDING_CASCADE;
 use super::sqlite::SqliteDb;
 use super::{Store, StoreError};
 use crate::ids::{OperatorId, RecordingId};
 use async_trait::async_trait;
-
-/// Every row that refers to a recording, children first.
-pub(super) const RECORDING_ROWS: [&str; 7] = [
-    "DELETE FROM assessment_series WHERE assessment_id IN \
-     (SELECT id FROM assessments WHERE recording_id = $1)",
-    "DELETE FROM assessment_results WHERE assessment_id IN \
-     (SELECT id FROM assessments WHERE recording_id = $1)",
-    "DELETE FROM jobs WHERE assessment_id IN (SELECT id FROM assessments WHERE recording_id = $1)",
-    "DELETE FROM assessments WHERE recording_id = $1",
-    "DELETE FROM idempotency_keys WHERE recording_id = $1",
-    "DELETE FROM recording_chunks WHERE recording_id = $1",
-    "DELETE FROM recordings WHERE id = $1",
-];
 
 /// The rows of an erasure.
 #[async_trait]
@@ -64,7 +52,7 @@ macro_rules! erasure_rows {
                 if found.is_none() {
                     return Ok(false);
                 }
-                for sql in RECORDING_ROWS {
+                for sql in RECORDING_CASCADE {
                     sqlx::query(sql).bind(id).execute(&mut *tx).await?;
                 }
                 tx.commit().await?;
