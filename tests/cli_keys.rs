@@ -61,7 +61,13 @@ async fn create_prints_the_key_alone_and_revoke_disables_it() {
     let (events, _) = store.list_audit("acme", None, 50).await.unwrap();
     let acts: Vec<_> = events
         .iter()
-        .map(|e| (e.action.as_str(), e.target_id.as_str(), e.actor_key_id.is_none()))
+        .map(|e| {
+            (
+                e.action.as_str(),
+                e.target_id.as_str(),
+                e.actor_key_id.is_none(),
+            )
+        })
         .collect();
     assert_eq!(acts, [("key_revoked", id, true), ("key_created", id, true)]);
     store.close().await;
