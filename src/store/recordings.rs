@@ -425,7 +425,7 @@ macro_rules! recording_rows {
                 if busy > 0 {
                     return Ok(Deleted::Busy(busy));
                 }
-                let exists: Option<i64> =
+                let exists: Option<i32> =
                     sqlx::query_scalar("SELECT 1 FROM recordings WHERE tenant = $1 AND id = $2")
                         .bind(tenant)
                         .bind(id)
