@@ -3,6 +3,8 @@
 
 /// Assessments: submit (a queued job), get with progress and report, list, series.
 pub mod assessments;
+/// `GET /api/v1/audit` and the middleware that writes the audit trail.
+pub mod audit;
 /// Bearer API key authentication and the request's tenant.
 pub mod auth;
 /// `Accept: text/csv` negotiation and RFC 4180 cells.
