@@ -97,12 +97,29 @@ pub struct ServeConfig {
         default_value_t = Role::All
     )]
     pub role: Role,
-    /// Number of blocking worker threads computing assessments.
+    /// Number of worker threads computing assessments (dedicated OS threads, not shared with uploads).
     #[arg(long, env = "SPINEDOSE_WORKERS", default_value_t = 2)]
     pub workers: usize,
     /// Largest accepted recording upload, in MiB.
     #[arg(long, env = "SPINEDOSE_MAX_UPLOAD_MB", default_value_t = 512)]
     pub max_upload_mb: u64,
+    /// How long a client may take to send a request's headers, in seconds; past it the connection is
+    /// closed (a client that opens connections and stalls holds nothing for long).
+    #[arg(long, env = "SPINEDOSE_HEADER_TIMEOUT_S", default_value_t = 10.0)]
+    pub header_timeout_s: f64,
+    /// Longest wait for the next byte of a request body, in seconds; past it the request is answered 408
+    /// and the connection closed.
+    #[arg(long, env = "SPINEDOSE_BODY_IDLE_TIMEOUT_S", default_value_t = 30.0)]
+    pub body_idle_timeout_s: f64,
+    /// Longest time one upload may take from its headers to its answer, in seconds (408 past it).
+    #[arg(long, env = "SPINEDOSE_UPLOAD_TIMEOUT_S", default_value_t = 900.0)]
+    pub upload_timeout_s: f64,
+    /// Uploads in progress at once on this node; beyond, 503 with Retry-After.
+    #[arg(long, env = "SPINEDOSE_MAX_UPLOADS", default_value_t = 32)]
+    pub max_uploads: u32,
+    /// Uploads in progress at once for one tenant on this node; beyond, 429 with Retry-After.
+    #[arg(long, env = "SPINEDOSE_MAX_UPLOADS_PER_TENANT", default_value_t = 4)]
+    pub max_uploads_per_tenant: u32,
     /// Queued assessments beyond which new ones are refused with 503 and Retry-After.
     #[arg(long, env = "SPINEDOSE_MAX_QUEUED", default_value_t = 1000)]
     pub max_queued: u32,
@@ -152,6 +169,11 @@ impl ServeConfig {
             role: Role::All,
             workers: 2,
             max_upload_mb: 512,
+            header_timeout_s: 10.0,
+            body_idle_timeout_s: 30.0,
+            upload_timeout_s: 900.0,
+            max_uploads: 32,
+            max_uploads_per_tenant: 4,
             max_queued: 1000,
             lease_s: 30.0,
             max_attempts: 3,
@@ -170,7 +192,24 @@ impl ServeConfig {
         Duration::from_secs_f64(self.lease_s.clamp(0.2, 86_400.0))
     }
 
+    pub fn header_timeout(&self) -> Duration {
+        seconds(self.header_timeout_s, 0.05, 3_600.0)
+    }
+
+    pub fn body_idle_timeout(&self) -> Duration {
+        seconds(self.body_idle_timeout_s, 0.05, 3_600.0)
+    }
+
+    pub fn upload_timeout(&self) -> Duration {
+        seconds(self.upload_timeout_s, 0.05, 86_400.0)
+    }
+
     pub fn shutdown_grace(&self) -> Duration {
         Duration::from_secs_f64(self.shutdown_grace_s.clamp(0.0, 3_600.0))
     }
+}
+
+/// A flag's seconds as a duration, kept within `lo..=hi` (NaN is `lo`) so no value can panic.
+fn seconds(v: f64, lo: f64, hi: f64) -> Duration {
+    Duration::from_secs_f64(if v.is_nan() { lo } else { v.clamp(lo, hi) })
 }

@@ -7,6 +7,9 @@ use crate::http::error::{panic_response, render_problems};
 use crate::http::headers::security_headers;
 use crate::http::openapi::{api_router, ops_router};
 use crate::http::ops::track_latency;
+use crate::http::request_limits::{RequestLimits, bound_requests};
+use crate::http::server::{ConnectionLimits, serve};
+use crate::http::upload_slots::UploadSlots;
 use crate::http::{ApiContext, static_files};
 use crate::jobs::queue::Queue;
 use crate::jobs::worker::{Compute, WorkerContext, core_compute, spawn_pool};
@@ -19,6 +22,7 @@ use std::future::Future;
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::time::Duration;
 use tokio::net::TcpListener;
 use tokio::sync::{Notify, watch};
 use tokio::task::JoinHandle;
@@ -123,11 +127,15 @@ impl Application {
             jobs_notify: notify.clone(),
             metrics: crate::telemetry::metrics_handle(),
             constants_2018: constants_2018.clone(),
+            uploads: UploadSlots::new(config.max_uploads, config.max_uploads_per_tenant),
+        };
+        let limits = RequestLimits {
+            body_idle: config.body_idle_timeout(),
         };
         let router = if config.role.serves_api() {
-            router(ctx, config.max_upload_bytes())
+            router(ctx, config.max_upload_bytes(), limits)
         } else {
-            ops_only_router(ctx)
+            ops_only_router(ctx, limits)
         };
         let worker_ctx = WorkerContext {
             store: store.clone(),
@@ -200,9 +208,11 @@ impl Application {
             );
             let _ = tx.send(true);
         };
-        let served = axum::serve(self.listener, self.router)
-            .with_graceful_shutdown(signal)
-            .await;
+        let connections = ConnectionLimits {
+            header_timeout: self.config.header_timeout(),
+            drain: self.config.shutdown_grace() + Duration::from_secs(5),
+        };
+        let served = serve(self.listener, self.router, connections, signal).await;
         if let Some(l) = listener {
             l.abort();
         }
@@ -216,13 +226,14 @@ impl Application {
 }
 
 /// The whole HTTP application: API routes, OpenAPI document and Swagger UI, the dashboard, middleware.
-pub fn router(ctx: ApiContext, max_upload_bytes: usize) -> Router {
+pub fn router(ctx: ApiContext, max_upload_bytes: usize, limits: RequestLimits) -> Router {
     let (api, openapi) = api_router(max_upload_bytes).split_for_parts();
     api.route_layer(middleware::from_fn(track_latency))
         .merge(SwaggerUi::new("/docs").url("/api/openapi.json", openapi))
         .fallback(static_files::serve)
         .with_state(ctx)
         .layer(CatchPanicLayer::custom(panic_response))
+        .layer(middleware::from_fn_with_state(limits, bound_requests))
         .layer(middleware::from_fn(render_problems))
         .layer(middleware::from_fn(security_headers))
         .layer(
@@ -241,10 +252,11 @@ pub fn router(ctx: ApiContext, max_upload_bytes: usize) -> Router {
 }
 
 /// A worker node's HTTP side: health, readiness, metrics.
-fn ops_only_router(ctx: ApiContext) -> Router {
+fn ops_only_router(ctx: ApiContext, limits: RequestLimits) -> Router {
     let (ops, _) = ops_router().split_for_parts();
     ops.with_state(ctx)
         .layer(CatchPanicLayer::custom(panic_response))
+        .layer(middleware::from_fn_with_state(limits, bound_requests))
         .layer(middleware::from_fn(render_problems))
         .layer(middleware::from_fn(security_headers))
 }

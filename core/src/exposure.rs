@@ -195,6 +195,17 @@ impl Subject {
                 format!("must be above 0 and at most 120 years, got {age}"),
             ));
         }
+        // σ_u(age) of an operator younger than when their exposure began describes no one the dose
+        // was received by: refused rather than reported.
+        if age < exposure.age_start_years() {
+            return Err(err(
+                "age_years",
+                format!(
+                    "{age} years is below the age at the start of exposure (age_start_years = {} years)",
+                    exposure.age_start_years()
+                ),
+            ));
+        }
         let body_mass = match body_mass_kg {
             Some(kg) => BodyMass::new(kg)?,
             None => BodyMass::default(),
@@ -228,9 +239,17 @@ impl Subject {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ExposureInput {
+    /// t_d, hours: above 0, at most 24 [default: 8].
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0, maximum = 24))]
     pub daily_exposure_h: Option<f64>,
+    /// N, days a year: above 0, at most 366 [default: 240].
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0, maximum = 366))]
     pub days_per_year: Option<f64>,
+    /// b, years: 0 to 98, and b + n below 98.5 [default: 20].
+    #[cfg_attr(feature = "openapi", schema(minimum = 0, maximum = 98))]
     pub age_start_years: Option<f64>,
+    /// n, whole years: 1 to 98, and b + n below 98.5 [default: 45].
+    #[cfg_attr(feature = "openapi", schema(minimum = 1, maximum = 98, multiple_of = 1))]
     pub exposure_years: Option<f64>,
 }
 
@@ -251,7 +270,9 @@ impl ExposureInput {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SubjectInput {
-    /// Years, above 0 and at most 120 [default: age_start_years + exposure_years].
+    /// Years, above 0, at most 120 and not below `age_start_years` [default: age_start_years +
+    /// exposure_years].
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0, maximum = 120))]
     pub age_years: Option<f64>,
     /// 20–300 kg [default: 75].
     #[cfg_attr(feature = "openapi", schema(minimum = 20, maximum = 300))]
@@ -303,6 +324,17 @@ mod tests {
             "exposure_years"
         );
         assert_eq!(BodyMass::new(5.0).unwrap_err().field, "body_mass_kg");
+    }
+
+    #[test]
+    fn refuses_an_age_below_the_start_of_exposure() {
+        let e = Exposure::new(8.0, 240.0, 25.0, 10.0).unwrap();
+        let below = Subject::new(Some(24.5), None, &e).unwrap_err();
+        assert_eq!(below.field, "age_years");
+        assert!(below.message.contains("25"), "{}", below.message);
+        // At the start and within the exposure: the subject is accepted.
+        assert_eq!(Subject::new(Some(25.0), None, &e).unwrap().age_years(), 25.0);
+        assert_eq!(Subject::new(Some(30.0), None, &e).unwrap().age_years(), 30.0);
     }
 
     #[test]

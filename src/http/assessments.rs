@@ -11,7 +11,8 @@ use crate::jobs::Status;
 use crate::store::assessments::{AssessmentFilter, AssessmentRow, Enqueue};
 use crate::timestamp::Timestamp;
 use axum::Json;
-use axum::extract::{Path, Query, State};
+use axum::extract::{Path, State};
+use super::query::{ApiQuery, max_points, page_limit};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
@@ -126,6 +127,7 @@ fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
         (status = 202, description = "Queued", body = AssessmentView,
          headers(("Location" = String, description = "Path to poll"))),
         (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "The body is larger than 64 KiB", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Not application/json", body = Problem, content_type = "application/problem+json"),
@@ -195,13 +197,16 @@ pub struct ListAssessmentsQuery {
     pub status: Option<Status>,
     pub recording_id: Option<RecordingId>,
     /// The recording's operator.
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub operator_id: Option<String>,
     /// The recording's vehicle.
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub vehicle_id: Option<String>,
     /// The previous page's `next_cursor`.
     pub cursor: Option<AssessmentId>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]
+    #[serde(default, deserialize_with = "page_limit")]
     pub limit: Option<u32>,
 }
 
@@ -211,16 +216,19 @@ pub struct ListAssessmentsQuery {
     params(ListAssessmentsQuery),
     responses(
         (status = 200, description = "One page of assessments", body = Page<AssessmentView>),
-        (status = 400, description = "A query parameter does not parse", body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "A query parameter does not parse or is out of range", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "A label filter is too long or holds control characters", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
 pub async fn list(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
-    Query(q): Query<ListAssessmentsQuery>,
+    ApiQuery(q): ApiQuery<ListAssessmentsQuery>,
 ) -> Result<Json<Page<AssessmentView>>, ApiError> {
+    super::recordings::check_label("operator_id", q.operator_id.as_deref())?;
+    super::recordings::check_label("vehicle_id", q.vehicle_id.as_deref())?;
     let filter = AssessmentFilter {
         status: q.status,
         recording_id: q.recording_id,
@@ -243,8 +251,10 @@ pub async fn list(
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct SeriesQuery {
-    /// Most points returned (min/max decimation), 2..=10000, default 2000; other values are clamped.
-    pub max_points: Option<u64>,
+    /// Most points returned (min/max decimation), 2..=10000, default 2000.
+    #[param(minimum = 2, maximum = 10000)]
+    #[serde(default, deserialize_with = "max_points")]
+    pub max_points: Option<u32>,
 }
 
 /// A model time series, min/max decimated.
@@ -303,10 +313,10 @@ pub async fn series(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path((id, signal)): Path<(String, String)>,
-    Query(q): Query<SeriesQuery>,
+    ApiQuery(q): ApiQuery<SeriesQuery>,
 ) -> Result<Json<SeriesView>, ApiError> {
     let points = load_series(&ctx, &tenant, &id, &signal).await?;
-    let max_points = q.max_points.unwrap_or(2000).clamp(2, 10_000) as usize;
+    let max_points = q.max_points.unwrap_or(2000) as usize;
     Ok(Json(SeriesView {
         unit: unit(&signal).into(),
         signal,

@@ -50,6 +50,22 @@ pub enum ProblemCode {
     IdempotencyKeyReused,
     /// The job queue is full (see `Retry-After`).
     QueueFull,
+    /// A label (`operator_id`, `vehicle_id`, `measured_at`, `file_name`) is too long or holds control
+    /// characters (`field` names it).
+    InvalidLabel,
+    /// The request head did not parse (a control character in a header value, a bad method or version).
+    MalformedRequest,
+    /// The request target is longer than the server reads.
+    UriTooLong,
+    /// The request headers are more or larger than the server reads.
+    HeadersTooLarge,
+    /// The request's body stalled (no byte within the body idle timeout) or the upload took longer than
+    /// the upload timeout.
+    RequestTimeout,
+    /// The tenant has as many uploads in progress as it may (see `Retry-After`).
+    TooManyUploads,
+    /// The node has as many uploads in progress as it takes (see `Retry-After`).
+    ServerBusy,
     // Rows that do not exist for this tenant
     UnknownRecording,
     UnknownAssessment,
@@ -124,8 +140,15 @@ impl ProblemCode {
             NotFound | UnknownRecording | UnknownAssessment | UnknownSeriesSignal | UnknownPlot
             | UnknownOperator | SectionUnavailable => "not-found",
             MethodNotAllowed => "method-not-allowed",
-            BadRequest | InvalidQuery | MalformedBody | UploadInterrupted => "bad-request",
-            InvalidBody | InvalidInput | DayExceeds24h | InvalidOperator | InvalidDayFigures => {
+            BadRequest | InvalidQuery | MalformedBody | UploadInterrupted | MalformedRequest => {
+                "bad-request"
+            }
+            UriTooLong => "uri-too-long",
+            HeadersTooLarge => "headers-too-large",
+            RequestTimeout => "request-timeout",
+            TooManyUploads => "too-many-requests",
+            ServerBusy => "server-busy",
+            InvalidBody | InvalidLabel | InvalidInput | DayExceeds24h | InvalidOperator | InvalidDayFigures => {
                 "validation"
             }
             PayloadTooLarge => "payload-too-large",
@@ -254,8 +277,26 @@ pub enum ApiError {
     InvalidInput(ExposureError),
     #[error("{0}")]
     InvalidRecording(IngestError),
-    #[error("the upload exceeds the limit of {} MiB", .limit_bytes / (1024 * 1024))]
-    PayloadTooLarge { limit_bytes: u64 },
+    #[error("the {what} exceeds the limit of {}", size_text(*.limit_bytes))]
+    PayloadTooLarge {
+        what: &'static str,
+        limit_bytes: u64,
+    },
+    /// A label that is too long or holds control characters.
+    #[error("{detail}")]
+    InvalidLabel { field: String, detail: String },
+    #[error("{detail}")]
+    RequestTimeout { detail: String },
+    #[error(
+        "this tenant has {limit} upload(s) in progress, the most it may have at once; retry when one ends"
+    )]
+    TooManyUploads { limit: u32 },
+    #[error("the server has {limit} upload(s) in progress, the most it takes at once; retry later")]
+    ServerBusy { limit: u32 },
+    #[error("the request target is longer than {limit_bytes} bytes")]
+    UriTooLong { limit_bytes: usize },
+    #[error("the request headers are larger than {limit_bytes} bytes")]
+    HeadersTooLarge { limit_bytes: usize },
     #[error(
         "unsupported content type {0:?}: send text/csv, application/json, application/octet-stream, audio/wav or multipart/form-data"
     )]
@@ -290,6 +331,19 @@ pub enum ApiError {
     Internal(String),
 }
 
+/// A byte count as people read limits: `64 KiB`, `512 MiB`, `100 bytes`.
+fn size_text(bytes: u64) -> String {
+    const KIB: u64 = 1024;
+    const MIB: u64 = 1024 * 1024;
+    if bytes >= MIB && bytes % MIB == 0 {
+        format!("{} MiB", bytes / MIB)
+    } else if bytes >= KIB && bytes % KIB == 0 {
+        format!("{} KiB", bytes / KIB)
+    } else {
+        format!("{bytes} bytes")
+    }
+}
+
 fn missing_detail(m: Missing) -> String {
     match m {
         Missing::Recording => "no recording with this id".into(),
@@ -314,6 +368,7 @@ impl ApiError {
             }
             Self::InvalidRecording(e) if e.kind == IngestErrorKind::Io => StatusCode::BAD_REQUEST,
             Self::InvalidBody { .. }
+            | Self::InvalidLabel { .. }
             | Self::InvalidInput(_)
             | Self::InvalidRecording(_)
             | Self::IdempotencyKeyReused
@@ -321,6 +376,11 @@ impl ApiError {
             | Self::InvalidOperator { .. }
             | Self::InvalidDayFigures { .. } => StatusCode::UNPROCESSABLE_ENTITY,
             Self::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
+            Self::RequestTimeout { .. } => StatusCode::REQUEST_TIMEOUT,
+            Self::TooManyUploads { .. } => StatusCode::TOO_MANY_REQUESTS,
+            Self::ServerBusy { .. } => StatusCode::SERVICE_UNAVAILABLE,
+            Self::UriTooLong { .. } => StatusCode::URI_TOO_LONG,
+            Self::HeadersTooLarge { .. } => StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
             Self::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::RecordingInUse { .. }
             | Self::AssessmentNotDone { .. }
@@ -347,6 +407,12 @@ impl ApiError {
             Self::InvalidQuery { .. } => ProblemCode::InvalidQuery,
             Self::InvalidJson { .. } => ProblemCode::MalformedBody,
             Self::InvalidBody { .. } => ProblemCode::InvalidBody,
+            Self::InvalidLabel { .. } => ProblemCode::InvalidLabel,
+            Self::RequestTimeout { .. } => ProblemCode::RequestTimeout,
+            Self::TooManyUploads { .. } => ProblemCode::TooManyUploads,
+            Self::ServerBusy { .. } => ProblemCode::ServerBusy,
+            Self::UriTooLong { .. } => ProblemCode::UriTooLong,
+            Self::HeadersTooLarge { .. } => ProblemCode::HeadersTooLarge,
             Self::InvalidInput(_) => ProblemCode::InvalidInput,
             Self::InvalidRecording(e) => e.kind.into(),
             Self::PayloadTooLarge { .. } => ProblemCode::PayloadTooLarge,
@@ -369,6 +435,7 @@ impl ApiError {
         match self {
             Self::InvalidQuery { field, .. } => p.field = Some(field.clone()),
             Self::InvalidBody { field, .. } => p.field = field.clone(),
+            Self::InvalidLabel { field, .. } => p.field = Some(field.clone()),
             Self::InvalidOperator { field, .. } => p.field = Some(field.clone()),
             Self::InvalidInput(e) => p.field = Some(request_path(e.field)),
             Self::InvalidRecording(e) => {
@@ -418,14 +485,49 @@ impl IntoResponse for ApiError {
                 .headers_mut()
                 .insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
         }
-        if let Self::QueueFull { retry_after_s } = self
-            && let Ok(v) = HeaderValue::from_str(&retry_after_s.to_string())
+        let retry_after_s = match self {
+            Self::QueueFull { retry_after_s } => Some(retry_after_s),
+            Self::TooManyUploads { .. } | Self::ServerBusy { .. } => Some(UPLOAD_RETRY_AFTER_S),
+            _ => None,
+        };
+        if let Some(s) = retry_after_s
+            && let Ok(v) = HeaderValue::from_str(&s.to_string())
         {
             response.headers_mut().insert(header::RETRY_AFTER, v);
+        }
+        if let Self::RequestTimeout { .. } = self {
+            // The client may still be sending the body: the connection is not reused.
+            response
+                .headers_mut()
+                .insert(header::CONNECTION, HeaderValue::from_static("close"));
         }
         response.extensions_mut().insert(ProblemDraft(problem));
         response
     }
+}
+
+/// What a refused upload's `Retry-After` says: uploads end within seconds to minutes.
+const UPLOAD_RETRY_AFTER_S: u32 = 5;
+
+/// The problem document (JSON) of an error hyper answers by itself before the router (see
+/// [`super::raw_errors`]); its `instance` is empty, for the request's target never parsed.
+pub fn raw_problem(status: StatusCode) -> Vec<u8> {
+    let (code, detail) = match status.as_u16() {
+        414 => (
+            ProblemCode::UriTooLong,
+            "the request target is longer than the server reads (64 KiB)",
+        ),
+        431 => (
+            ProblemCode::HeadersTooLarge,
+            "the request has more headers (at most 100) or a larger head than the server reads",
+        ),
+        _ => (
+            ProblemCode::MalformedRequest,
+            "the request head does not parse: a header value holds a control character, or the method, \
+             target or version is malformed",
+        ),
+    };
+    serde_json::to_vec(&Problem::new(status, code, detail.to_owned())).unwrap_or_default()
 }
 
 /// The problem document of a failed job, as its assessment's `error`.
@@ -462,7 +564,10 @@ fn code_for(status: StatusCode) -> ProblemCode {
         401 => ProblemCode::Unauthorized,
         404 => ProblemCode::NotFound,
         405 => ProblemCode::MethodNotAllowed,
+        408 => ProblemCode::RequestTimeout,
         413 => ProblemCode::PayloadTooLarge,
+        414 => ProblemCode::UriTooLong,
+        431 => ProblemCode::HeadersTooLarge,
         415 => ProblemCode::UnsupportedMediaType,
         422 => ProblemCode::InvalidBody,
         _ => ProblemCode::Internal,

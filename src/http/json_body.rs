@@ -2,13 +2,15 @@
 //! (`options.integrator`) in `field`, instead of axum's plain-text rejections.
 
 use super::error::ApiError;
-use axum::body::Bytes;
+use axum::body::{Body, Bytes};
+use http_body_util::Limited;
 use axum::extract::{FromRequest, Request};
 use axum::http::{StatusCode, header};
 use serde::de::DeserializeOwned;
 
-/// axum's default body limit, which JSON bodies keep.
-const JSON_BODY_LIMIT_BYTES: u64 = 2 * 1024 * 1024;
+/// The largest JSON body: an assessment or operator is a few hundred bytes, so 64 KiB leaves room for any
+/// honest client and none for a memory-filling one.
+pub const JSON_BODY_LIMIT_BYTES: usize = 64 * 1024;
 
 /// A deserialised JSON request body.
 pub struct ApiJson<T>(pub T);
@@ -27,10 +29,12 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for ApiJson<T> {
         if !(mime.eq_ignore_ascii_case("application/json") || mime.ends_with("+json")) {
             return Err(ApiError::UnsupportedMediaType(content_type));
         }
+        let req = req.map(|body| Body::new(Limited::new(body, JSON_BODY_LIMIT_BYTES)));
         let bytes = Bytes::from_request(req, state).await.map_err(|e| {
             if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::PayloadTooLarge {
-                    limit_bytes: JSON_BODY_LIMIT_BYTES,
+                    what: "JSON body",
+                    limit_bytes: JSON_BODY_LIMIT_BYTES as u64,
                 }
             } else {
                 ApiError::BadRequest {

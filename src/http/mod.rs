@@ -19,12 +19,22 @@ pub mod operators;
 pub mod ops;
 /// SVG plots of an assessment (plotters).
 pub mod plots;
+/// hyper's own error responses (400, 414, 431 before the router) rewritten as problem documents.
+pub mod raw_errors;
+/// `ApiQuery<T>`: query strings whose refusals are problems naming the parameter; bounded page sizes.
+pub mod query;
 /// Recordings: upload (streamed into chunked storage), get, list, delete.
 pub mod recordings;
+/// Target length, header size and body idle timeout of every request.
+pub mod request_limits;
+/// The accept loop: hyper with a header-read timeout and graceful shutdown.
+pub mod server;
 /// The dashboard's files, embedded in the binary.
 pub mod static_files;
 /// The upload bridge: body chunks into the decoder on a blocking thread, hashed, bounded.
 pub mod upload;
+/// Uploads in progress at once, per tenant (429 beyond) and per node (503 beyond).
+pub mod upload_slots;
 
 use crate::config::ServeConfig;
 use crate::store::Store;
@@ -42,6 +52,8 @@ pub struct ApiContext {
     pub metrics: PrometheusHandle,
     /// ISO 2631-5:2018's constants the workers use (the plots draw its probability levels).
     pub constants_2018: Arc<spinedose_core::iso2631_5_2018::Constants2018>,
+    /// Uploads in progress, bounded per tenant and per node.
+    pub uploads: Arc<upload_slots::UploadSlots>,
 }
 
 /// Cursor pagination envelope.

@@ -13,7 +13,8 @@ use crate::store::operators::{
 };
 use crate::timestamp::Timestamp;
 use axum::Json;
-use axum::extract::{Path, Query, State};
+use axum::extract::{Path, State};
+use super::query::{ApiQuery, page_limit};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use chrono::{DateTime, Datelike, NaiveDate, Utc};
@@ -69,20 +70,29 @@ impl From<Operator> for OperatorView {
 #[serde(deny_unknown_fields)]
 pub struct NewOperator {
     /// 1 to 200 characters without control characters; unique per tenant.
+    #[schema(min_length = 1, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub external_id: String,
+    /// At most 200 characters without control characters.
+    #[schema(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub display_name: Option<String>,
     /// `male` or `female`.
+    #[schema(value_type = Option<Sex>)]
     pub sex: Option<String>,
     /// 1900 to the current year.
-    pub birth_year: Option<i64>,
+    #[schema(minimum = 1900, value_type = Option<i32>)]
+    pub birth_year: Option<WholeNumber>,
     /// 1900 to the current year, not before `birth_year`.
-    pub exposure_start_year: Option<i64>,
+    #[schema(minimum = 1900, value_type = Option<i32>)]
+    pub exposure_start_year: Option<WholeNumber>,
     /// 30 to 250 kg.
+    #[schema(minimum = 30, maximum = 250)]
     pub body_mass_kg: Option<f64>,
     /// 1 to 98 years (default 65).
-    pub retirement_age: Option<i64>,
+    #[schema(minimum = 1, maximum = 98, value_type = Option<i32>)]
+    pub retirement_age: Option<WholeNumber>,
     /// 1 to 366 (default 240).
-    pub days_per_year: Option<i64>,
+    #[schema(minimum = 1, maximum = 366, value_type = Option<i32>)]
+    pub days_per_year: Option<WholeNumber>,
 }
 
 /// A JSON merge patch of an operator's profile: an absent field is unchanged, `null` clears it (back to
@@ -91,26 +101,48 @@ pub struct NewOperator {
 #[serde(deny_unknown_fields)]
 pub struct OperatorPatch {
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<String>)]
+    #[schema(value_type = Option<String>, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub display_name: Option<Option<String>>,
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<String>)]
+    #[schema(value_type = Option<Sex>)]
     pub sex: Option<Option<String>>,
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<i64>)]
-    pub birth_year: Option<Option<i64>>,
+    #[schema(value_type = Option<i32>, minimum = 1900)]
+    pub birth_year: Option<Option<WholeNumber>>,
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<i64>)]
-    pub exposure_start_year: Option<Option<i64>>,
+    #[schema(value_type = Option<i32>, minimum = 1900)]
+    pub exposure_start_year: Option<Option<WholeNumber>>,
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<f64>)]
+    #[schema(value_type = Option<f64>, minimum = 30, maximum = 250)]
     pub body_mass_kg: Option<Option<f64>>,
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<i64>)]
-    pub retirement_age: Option<Option<i64>>,
+    #[schema(value_type = Option<i32>, minimum = 1, maximum = 98)]
+    pub retirement_age: Option<Option<WholeNumber>>,
     #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = Option<i64>)]
-    pub days_per_year: Option<Option<i64>>,
+    #[schema(value_type = Option<i32>, minimum = 1, maximum = 366)]
+    pub days_per_year: Option<Option<WholeNumber>>,
+}
+
+/// An integer field as JSON Schema counts integers: `1990` and `1990.0` alike (a float with a fraction, or
+/// beyond ±2⁶³, is refused).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WholeNumber(pub i64);
+
+impl<'de> Deserialize<'de> for WholeNumber {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let n = serde_json::Number::deserialize(d)?;
+        if let Some(i) = n.as_i64() {
+            return Ok(Self(i));
+        }
+        match n.as_f64() {
+            Some(f) if f.fract() == 0.0 && f.abs() < 9.2e18 => Ok(Self(f as i64)),
+            _ => Err(serde::de::Error::custom(format!("{n} is not a whole number in range"))),
+        }
+    }
+}
+
+fn whole(v: Option<WholeNumber>) -> Option<i64> {
+    v.map(|w| w.0)
 }
 
 /// A field that is present (`Some`, possibly `Some(None)` for `null`); absent fields take the default `None`.
@@ -232,11 +264,11 @@ impl NewOperator {
         let profile = RawProfile {
             display_name: self.display_name,
             sex: self.sex,
-            birth_year: self.birth_year,
-            exposure_start_year: self.exposure_start_year,
+            birth_year: whole(self.birth_year),
+            exposure_start_year: whole(self.exposure_start_year),
             body_mass_kg: self.body_mass_kg,
-            retirement_age: self.retirement_age,
-            days_per_year: self.days_per_year,
+            retirement_age: whole(self.retirement_age),
+            days_per_year: whole(self.days_per_year),
         }
         .parse()?;
         Ok((external_id, profile))
@@ -249,16 +281,19 @@ impl OperatorPatch {
         RawProfile {
             display_name: self.display_name.unwrap_or(p.display_name),
             sex: self.sex.unwrap_or(p.sex.map(|s| s.to_string())),
-            birth_year: self.birth_year.unwrap_or(p.birth_year.map(i64::from)),
+            birth_year: self.birth_year.map(whole).unwrap_or(p.birth_year.map(i64::from)),
             exposure_start_year: self
                 .exposure_start_year
+                .map(whole)
                 .unwrap_or(p.exposure_start_year.map(i64::from)),
             body_mass_kg: self.body_mass_kg.unwrap_or(p.body_mass_kg),
             retirement_age: self
                 .retirement_age
+                .map(whole)
                 .unwrap_or(Some(i64::from(p.retirement_age))),
             days_per_year: self
                 .days_per_year
+                .map(whole)
                 .unwrap_or(Some(i64::from(p.days_per_year))),
         }
         .parse()
@@ -285,8 +320,11 @@ async fn load(ctx: &ApiContext, tenant: &str, id: &str) -> Result<Operator, ApiE
     responses(
         (status = 201, description = "Created", body = OperatorView,
          headers(("Location" = String, description = "Path of the operator"))),
+        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The tenant has an operator with this external_id", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "The body is larger than 64 KiB", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Not application/json", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "A field is out of range (`field` names it)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -325,6 +363,7 @@ pub struct ListOperatorsQuery {
     pub cursor: Option<OperatorId>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]
+    #[serde(default, deserialize_with = "page_limit")]
     pub limit: Option<u32>,
 }
 
@@ -342,7 +381,7 @@ pub struct ListOperatorsQuery {
 pub async fn list(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
-    Query(q): Query<ListOperatorsQuery>,
+    ApiQuery(q): ApiQuery<ListOperatorsQuery>,
 ) -> Result<Json<Page<OperatorView>>, ApiError> {
     let (rows, more) = ctx
         .store
@@ -383,8 +422,11 @@ pub async fn get(
     request_body = OperatorPatch,
     responses(
         (status = 200, description = "The patched operator", body = OperatorView),
+        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such operator for this tenant", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "The body is larger than 64 KiB", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Not application/json", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "A field is out of range (`field` names it)", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
@@ -420,6 +462,7 @@ pub struct DeleteOperatorQuery {
     params(("id" = String, Path, description = "Operator id"), DeleteOperatorQuery),
     responses(
         (status = 204, description = "Deleted"),
+        (status = 400, description = "`cascade` is not true or false", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such operator for this tenant", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "Recordings carry the operator's external_id", body = Problem, content_type = "application/problem+json"),
@@ -430,7 +473,7 @@ pub async fn delete(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
-    Query(q): Query<DeleteOperatorQuery>,
+    ApiQuery(q): ApiQuery<DeleteOperatorQuery>,
 ) -> Result<StatusCode, ApiError> {
     match ctx
         .store
@@ -489,7 +532,7 @@ pub struct DayView {
 }
 
 fn parse_date(field: &str, v: Option<&str>) -> Result<Option<NaiveDate>, ApiError> {
-    v.map(|s| {
+    v.filter(|s| !s.is_empty()).map(|s| {
         NaiveDate::parse_from_str(s, "%Y-%m-%d").map_err(|e| ApiError::InvalidQuery {
             field: field.to_owned(),
             detail: format!("{field}: {s:?} is not a YYYY-MM-DD date: {e}"),
@@ -627,9 +670,11 @@ async fn days_of(
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct DaysQuery {
-    /// First day, YYYY-MM-DD (inclusive; open when absent).
+    /// First day, YYYY-MM-DD (inclusive; open when absent or empty).
+    #[param(format = Date)]
     pub from: Option<String>,
-    /// Last day, YYYY-MM-DD (inclusive; open when absent).
+    /// Last day, YYYY-MM-DD (inclusive; open when absent or empty).
+    #[param(format = Date)]
     pub to: Option<String>,
 }
 
@@ -688,7 +733,7 @@ pub async fn days(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
-    Query(q): Query<DaysQuery>,
+    ApiQuery(q): ApiQuery<DaysQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let from = parse_date("from", q.from.as_deref())?;

@@ -7,13 +7,14 @@ use super::error::{ApiError, Missing, Problem, ResultExt};
 use super::upload::Feeder;
 use super::{ApiContext, Page};
 use crate::ids::RecordingId;
-use crate::store::operators::ExternalId;
+use crate::store::operators::{ExternalId, MAX_EXTERNAL_ID_CHARS as MAX_LABEL_CHARS};
 use crate::store::recordings::{
     Deleted, Idempotency, Inserted, Labels, RecordingFilter, RecordingMeta,
 };
 use crate::timestamp::Timestamp;
 use axum::Json;
-use axum::extract::{FromRequest, Multipart, Path, Query, Request, State};
+use axum::extract::{FromRequest, Multipart, Path, Request, State};
+use super::query::{ApiQuery, page_limit};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use futures_util::StreamExt;
@@ -29,10 +30,13 @@ use utoipa::{IntoParams, ToSchema};
 #[into_params(parameter_in = Query)]
 pub struct UploadQuery {
     /// `csv`, `json`, `raw-f32le` or `wav`; inferred from the content type or file name when absent.
+    #[param(value_type = Option<Format>)]
     pub format: Option<String>,
     /// `m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s².
+    #[param(value_type = Option<Units>)]
     pub units: Option<String>,
-    /// Required for raw-f32le and for CSV without a time column.
+    /// Required for raw-f32le and for CSV without a time column; above 0, at most 100 000 Hz.
+    #[param(exclusive_minimum = 0, maximum = 100000)]
     pub sample_rate_hz: Option<f64>,
     /// Axis mapping to ISO basicentric axes, e.g. `x=-y,y=x,z=z`.
     pub axis_map: Option<String>,
@@ -42,9 +46,17 @@ pub struct UploadQuery {
     /// Resample a recording with irregular timestamps instead of refusing it.
     #[serde(default)]
     pub resample_irregular: bool,
+    /// The file's name (its extension may tell the format); a label.
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub file_name: Option<String>,
+    /// The operator's `external_id`: 1 to 200 characters, no control characters.
+    #[param(min_length = 1, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub operator_id: Option<String>,
+    /// A label: at most 200 characters, no control characters.
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub vehicle_id: Option<String>,
+    /// When it was measured (RFC 3339 names the operator's day); a label.
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub measured_at: Option<String>,
 }
 
@@ -104,6 +116,13 @@ impl UploadQuery {
             .collect()
     }
 
+    fn check_labels(&self) -> Result<(), ApiError> {
+        check_label("operator_id", self.operator_id.as_deref())?;
+        check_label("vehicle_id", self.vehicle_id.as_deref())?;
+        check_label("measured_at", self.measured_at.as_deref())?;
+        check_label("file_name", self.file_name.as_deref())
+    }
+
     fn labels(&self) -> Labels {
         Labels {
             operator_id: self.operator_id.clone(),
@@ -157,8 +176,11 @@ impl From<RecordingMeta> for RecordingSummary {
 #[derive(Debug, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UploadMetadata {
+    #[schema(min_length = 1, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub operator_id: Option<String>,
+    #[schema(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub vehicle_id: Option<String>,
+    #[schema(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub measured_at: Option<String>,
 }
 
@@ -174,7 +196,59 @@ fn format_for(content_type: &str) -> Option<Format> {
 
 fn too_large(ctx: &ApiContext) -> ApiError {
     ApiError::PayloadTooLarge {
+        what: "upload",
         limit_bytes: ctx.config.max_upload_bytes() as u64,
+    }
+}
+
+/// The largest multipart `metadata` part: three labels of at most 200 characters need far less.
+pub const MAX_METADATA_BYTES: usize = 64 * 1024;
+
+/// The `metadata` part's text, read chunk by chunk and refused (413) past [`MAX_METADATA_BYTES`].
+async fn metadata_text(
+    ctx: &ApiContext,
+    field: &mut axum::extract::multipart::Field<'_>,
+) -> Result<String, ApiError> {
+    let mut bytes = Vec::new();
+    while let Some(chunk) = field.chunk().await.map_err(|e| multipart_error(ctx, e))? {
+        if bytes.len() + chunk.len() > MAX_METADATA_BYTES {
+            return Err(ApiError::PayloadTooLarge {
+                what: "multipart metadata part",
+                limit_bytes: MAX_METADATA_BYTES as u64,
+            });
+        }
+        bytes.extend_from_slice(&chunk);
+    }
+    String::from_utf8(bytes).map_err(|e| ApiError::InvalidBody {
+        field: Some("metadata".into()),
+        detail: format!("metadata: not UTF-8: {e}"),
+    })
+}
+
+/// A label: at most [`MAX_LABEL_CHARS`] characters, none of them a control character (422 naming it).
+pub fn check_label(field: &str, value: Option<&str>) -> Result<(), ApiError> {
+    let Some(v) = value else { return Ok(()) };
+    let n = v.chars().count();
+    if n > MAX_LABEL_CHARS {
+        return Err(ApiError::InvalidLabel {
+            field: field.to_owned(),
+            detail: format!("{field}: must be at most {MAX_LABEL_CHARS} characters, got {n}"),
+        });
+    }
+    if v.chars().any(char::is_control) {
+        return Err(ApiError::InvalidLabel {
+            field: field.to_owned(),
+            detail: format!("{field}: must not contain control characters"),
+        });
+    }
+    Ok(())
+}
+
+impl UploadMetadata {
+    fn check_labels(&self) -> Result<(), ApiError> {
+        check_label("operator_id", self.operator_id.as_deref())?;
+        check_label("vehicle_id", self.vehicle_id.as_deref())?;
+        check_label("measured_at", self.measured_at.as_deref())
     }
 }
 
@@ -206,18 +280,45 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
         (status = 200, description = "A repeat of an idempotent upload", body = RecordingSummary),
         (status = 400, description = "Bad query parameter or multipart body", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Larger than the upload limit", body = Problem, content_type = "application/problem+json"),
+        (status = 408, description = "The body stalled past the body idle timeout, or the upload took longer than the upload timeout", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Larger than the upload limit, or a `metadata` part over 64 KiB", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Unsupported content type", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "The file is not a valid recording (with code, line, column, field)", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "The file is not a valid recording (with code, line, column, field), or a label is too long or holds control characters", body = Problem, content_type = "application/problem+json"),
+        (status = 429, description = "The tenant has as many uploads in progress as it may (see Retry-After)", body = Problem, content_type = "application/problem+json",
+         headers(("Retry-After" = u32, description = "Seconds to wait"))),
+        (status = 503, description = "The node has as many uploads in progress as it takes (see Retry-After)", body = Problem, content_type = "application/problem+json",
+         headers(("Retry-After" = u32, description = "Seconds to wait"))),
     ),
     security(("bearer" = []))
 )]
 pub async fn upload(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
-    Query(q): Query<UploadQuery>,
+    ApiQuery(q): ApiQuery<UploadQuery>,
     request: Request,
 ) -> Result<Response, ApiError> {
+    // Held until the handler ends, however it ends (the deadline drops the upload's future with it).
+    let _slot = ctx.uploads.acquire(&tenant)?;
+    let deadline = ctx.config.upload_timeout();
+    match tokio::time::timeout(deadline, receive(&ctx, &tenant, q, request)).await {
+        Ok(result) => result,
+        Err(_) => Err(ApiError::RequestTimeout {
+            detail: format!(
+                "the upload took longer than {} s (the server's upload timeout)",
+                deadline.as_secs_f64()
+            ),
+        }),
+    }
+}
+
+/// The upload itself: decode while the body arrives, then store.
+async fn receive(
+    ctx: &ApiContext,
+    tenant: &str,
+    q: UploadQuery,
+    request: Request,
+) -> Result<Response, ApiError> {
+    let ctx = ctx.clone();
     let limit = ctx.config.max_upload_bytes();
     let headers = request.headers().clone();
     let content_length =
@@ -225,6 +326,7 @@ pub async fn upload(
     if content_length.is_some_and(|len| len > limit as u64) {
         return Err(too_large(&ctx));
     }
+    q.check_labels()?;
     let content_type = header_str(&headers, header::CONTENT_TYPE)
         .unwrap_or("")
         .to_owned();
@@ -255,13 +357,14 @@ pub async fn upload(
         {
             match field.name() {
                 Some("metadata") => {
-                    let text = field.text().await.map_err(|e| multipart_error(&ctx, e))?;
+                    let text = metadata_text(&ctx, &mut field).await?;
                     metadata_sha = hex::encode(Sha256::digest(text.as_bytes()));
                     let m: UploadMetadata =
                         serde_json::from_str(&text).map_err(|e| ApiError::InvalidBody {
                             field: Some("metadata".into()),
                             detail: format!("metadata: {e}"),
                         })?;
+                    m.check_labels()?;
                     labels = Labels {
                         operator_id: m.operator_id.or(labels.operator_id),
                         vehicle_id: m.vehicle_id.or(labels.vehicle_id),
@@ -271,12 +374,13 @@ pub async fn upload(
                 Some("file") if result.is_none() => {
                     if options.file_name.is_none() {
                         options.file_name = field.file_name().map(str::to_owned);
+                        check_label("file_name", options.file_name.as_deref())?;
                     }
                     if options.format.is_none() {
                         let part_mime = field.content_type().unwrap_or("").to_ascii_lowercase();
                         options.format = format_for(&part_mime);
                     }
-                    let mut feeder = Feeder::start(options.clone(), limit);
+                    let mut feeder = Feeder::start(options.clone(), limit)?;
                     while let Some(chunk) =
                         field.chunk().await.map_err(|e| multipart_error(&ctx, e))?
                     {
@@ -301,7 +405,7 @@ pub async fn upload(
         if options.format.is_none() && options.file_name.is_none() {
             options.format = Some(inferred);
         }
-        let mut feeder = Feeder::start(options.clone(), limit);
+        let mut feeder = Feeder::start(options.clone(), limit)?;
         let mut stream = request.into_body().into_data_stream();
         while let Some(chunk) = stream.next().await {
             let chunk = chunk.map_err(|e| ApiError::BadRequest {
@@ -321,12 +425,12 @@ pub async fn upload(
         .as_deref()
         .map(ExternalId::parse)
         .transpose()
-        .map_err(|e| ApiError::InvalidQuery {
+        .map_err(|e| ApiError::InvalidLabel {
             field: "operator_id".into(),
             detail: format!("operator_id: {e}"),
         })?;
     if let Some(external_id) = &operator {
-        ctx.store.ensure_operator(&tenant, external_id).await?;
+        ctx.store.ensure_operator(tenant, external_id).await?;
     }
     let idempotency = idempotency_key
         .map(|key| Idempotency::for_upload(key, &mime, &query_string, &body_sha, &metadata_sha));
@@ -338,7 +442,7 @@ pub async fn upload(
     );
     match ctx
         .store
-        .insert_recording(&tenant, &meta, &decoded.recording, idempotency.as_ref())
+        .insert_recording(tenant, &meta, &decoded.recording, idempotency.as_ref())
         .await?
     {
         Inserted::New => {
@@ -406,12 +510,15 @@ pub async fn get_recording(
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct ListRecordingsQuery {
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub operator_id: Option<String>,
+    #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub vehicle_id: Option<String>,
     /// The previous page's `next_cursor`.
     pub cursor: Option<RecordingId>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]
+    #[serde(default, deserialize_with = "page_limit")]
     pub limit: Option<u32>,
 }
 
@@ -421,16 +528,19 @@ pub struct ListRecordingsQuery {
     params(ListRecordingsQuery),
     responses(
         (status = 200, description = "One page of recordings", body = Page<RecordingSummary>),
-        (status = 400, description = "A query parameter does not parse", body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "A query parameter does not parse or is out of range", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "A label filter is too long or holds control characters", body = Problem, content_type = "application/problem+json"),
     ),
     security(("bearer" = []))
 )]
 pub async fn list_recordings(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
-    Query(q): Query<ListRecordingsQuery>,
+    ApiQuery(q): ApiQuery<ListRecordingsQuery>,
 ) -> Result<Json<Page<RecordingSummary>>, ApiError> {
+    check_label("operator_id", q.operator_id.as_deref())?;
+    check_label("vehicle_id", q.vehicle_id.as_deref())?;
     let filter = RecordingFilter {
         operator_id: q.operator_id,
         vehicle_id: q.vehicle_id,

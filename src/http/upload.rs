@@ -1,6 +1,9 @@
 //! The upload bridge: body chunks from the async side flow through a bounded channel into the decoder on a
-//! blocking thread (so a 1 GB upload is parsed while it arrives, never held whole), hashed on the way for
-//! `Idempotency-Key`, and refused past the size limit.
+//! thread of its own (so a 1 GB upload is parsed while it arrives, never held whole), hashed on the way for
+//! `Idempotency-Key`, and refused past the size limit. The decoder thread is the upload's, not one of
+//! tokio's blocking pool: an upload whose client stalls holds its thread as long as it lasts, and the pool
+//! is what the blob store's file I/O needs to load recordings for the assessments. The number of such
+//! threads is the number of uploads in progress, which [`super::upload_slots`] bounds.
 
 use super::error::ApiError;
 use crate::pipeline;
@@ -8,7 +11,7 @@ use axum::body::Bytes;
 use sha2::{Digest, Sha256};
 use spinedose_core::ingest::{Decoded, IngestError, IngestOptions};
 use std::io::Read;
-use tokio::sync::mpsc;
+use tokio::sync::{mpsc, oneshot};
 
 /// A blocking `Read` over body chunks sent from the async side.
 struct ChannelReader {
@@ -35,35 +38,40 @@ impl Read for ChannelReader {
 #[derive(Debug)]
 pub struct TooLarge;
 
-/// The decoder running on a blocking thread, fed chunk by chunk.
+/// The decoder running on its own thread, fed chunk by chunk.
 pub struct Feeder {
     tx: Option<mpsc::Sender<Bytes>>,
-    task: tokio::task::JoinHandle<Result<Decoded, IngestError>>,
+    task: oneshot::Receiver<Result<Decoded, IngestError>>,
     hasher: Sha256,
     bytes: usize,
     limit: usize,
 }
 
 impl Feeder {
-    pub fn start(options: IngestOptions, limit: usize) -> Self {
+    pub fn start(options: IngestOptions, limit: usize) -> Result<Self, ApiError> {
         let (tx, rx) = mpsc::channel::<Bytes>(8);
-        let task = tokio::task::spawn_blocking(move || {
-            let mut reader = ChannelReader {
-                rx,
-                current: Bytes::new(),
-            };
-            let decoded = pipeline::decode(&mut reader, &options)?;
-            // Read to the end so the async side's hash covers the whole body.
-            let _ = std::io::copy(&mut reader, &mut std::io::sink());
-            Ok(decoded)
-        });
-        Self {
+        let (done, task) = oneshot::channel();
+        std::thread::Builder::new()
+            .name("spinedose-upload".into())
+            .spawn(move || {
+                let mut reader = ChannelReader {
+                    rx,
+                    current: Bytes::new(),
+                };
+                let decoded = pipeline::decode(&mut reader, &options).inspect(|_| {
+                    // Read to the end so the async side's hash covers the whole body.
+                    let _ = std::io::copy(&mut reader, &mut std::io::sink());
+                });
+                let _ = done.send(decoded);
+            })
+            .map_err(|e| ApiError::Internal(format!("cannot start the decoder thread: {e}")))?;
+        Ok(Self {
             tx: Some(tx),
             task,
             hasher: Sha256::new(),
             bytes: 0,
             limit,
-        }
+        })
     }
 
     pub async fn feed(&mut self, chunk: Bytes) -> Result<(), TooLarge> {
@@ -88,7 +96,7 @@ impl Feeder {
         let decoded = self
             .task
             .await
-            .map_err(|e| ApiError::Internal(format!("decoder task: {e}")))??;
+            .map_err(|e| ApiError::Internal(format!("decoder thread: {e}")))??;
         Ok((decoded, hex::encode(self.hasher.finalize())))
     }
 }

@@ -4,7 +4,9 @@
 
 /// Claim, heartbeat, complete, fail and release: the SQL of the job life cycle.
 pub mod queue;
-/// The bounded pool: async loops that claim jobs and run the computation on blocking threads.
+/// A worker's dedicated OS thread for the computation.
+pub mod threads;
+/// The bounded pool: async loops that claim jobs and run the computation on their own threads.
 pub mod worker;
 
 use serde::{Deserialize, Serialize};

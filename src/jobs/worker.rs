@@ -1,4 +1,5 @@
 use super::queue::{ClaimedJob, FinishError, Queue};
+use super::threads::ComputeThread;
 use super::{FailureKind, JobFailure};
 use crate::pipeline::{self, Computed};
 use crate::store::blobs::BlobError;
@@ -42,22 +43,29 @@ pub struct WorkerContext {
     pub constants_2018: Arc<Constants2018>,
 }
 
-/// `n` workers: each an async loop that claims a job and computes it on a blocking thread, so at most
-/// `n` assessments run at once and none on a tokio worker thread.
+/// `n` workers: each an async loop that claims a job and computes it on its own OS thread
+/// ([`ComputeThread`]), so at most `n` assessments run at once, none on a tokio thread and none waiting
+/// for tokio's blocking pool (which uploads use).
 pub fn spawn_pool(n: usize, ctx: WorkerContext) -> Vec<JoinHandle<()>> {
     let run = uuid::Uuid::new_v4().simple().to_string();
     (0..n.max(1))
-        .map(|i| {
+        .filter_map(|i| {
             let ctx = ctx.clone();
             let id = format!("{}-{}-w{i}", std::process::id(), &run[..8]);
-            tokio::spawn(worker_loop(id, ctx))
+            match ComputeThread::spawn(format!("spinedose-w{i}")) {
+                Ok(thread) => Some(tokio::spawn(worker_loop(id, ctx, thread))),
+                Err(e) => {
+                    tracing::error!(worker = %id, error = %e, "cannot start the worker's thread");
+                    None
+                }
+            }
         })
         .collect()
 }
 
 const POLL: Duration = Duration::from_millis(500);
 
-async fn worker_loop(worker: String, mut ctx: WorkerContext) {
+async fn worker_loop(worker: String, mut ctx: WorkerContext, thread: ComputeThread) {
     tracing::info!(worker = %worker, "worker started");
     loop {
         if *ctx.shutdown.borrow() {
@@ -66,7 +74,7 @@ async fn worker_loop(worker: String, mut ctx: WorkerContext) {
         match ctx.queue.claim(&worker).await {
             Ok(Some(job)) => {
                 let span = tracing::info_span!("job", job = %job.id, attempt = job.attempt, worker = %worker);
-                run_job(&worker, &mut ctx, job).instrument(span).await
+                run_job(&worker, &mut ctx, &thread, job).instrument(span).await
             }
             Ok(None) => {
                 let notify = ctx.notify.clone();
@@ -97,7 +105,7 @@ fn compute_blocking(
     compute(recording, warnings, options, &mut report_progress)
 }
 
-async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
+async fn run_job(worker: &str, ctx: &mut WorkerContext, thread: &ComputeThread, job: ClaimedJob) {
     let started = Instant::now();
     tracing::info!("job claimed");
     let options = match job.request.parse() {
@@ -139,7 +147,7 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, job: ClaimedJob) {
     let compute = ctx.compute.clone();
     let progress_in = progress.clone();
     let job_id = job.id.clone();
-    let mut task = tokio::task::spawn_blocking(move || {
+    let mut task = thread.run(move || {
         catch_unwind(AssertUnwindSafe(|| {
             compute_blocking(&compute, recording, warnings, &options, &progress_in)
         }))

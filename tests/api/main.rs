@@ -7,10 +7,12 @@ mod curl_flow;
 mod errors;
 mod flow;
 mod helpers;
+mod limits;
 mod openapi;
 mod operators;
 #[path = "../support/pg.rs"]
 mod pg;
 mod recordings;
+mod stall;
 #[path = "../support/wav.rs"]
 mod wav;
