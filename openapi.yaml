@@ -29,12 +29,16 @@ paths:
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: vehicle_id
         in: query
         description: The recording's vehicle.
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: cursor
         in: query
         description: The previous page's `next_cursor`.
@@ -58,13 +62,19 @@ paths:
               schema:
                 $ref: '#/components/schemas/Page_AssessmentView'
         '400':
-          description: A query parameter does not parse
+          description: A query parameter does not parse or is out of range
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '401':
           description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: A label filter is too long or holds control characters
           content:
             application/problem+json:
               schema:
@@ -108,6 +118,12 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '404':
           description: No such recording for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body is larger than 64 KiB
           content:
             application/problem+json:
               schema:
@@ -236,12 +252,13 @@ paths:
           type: string
       - name: max_points
         in: query
-        description: Most points returned (min/max decimation), 2..=10000, default 2000; other values are clamped.
+        description: Most points returned (min/max decimation), 2..=10000, default 2000.
         required: false
         schema:
           type: integer
-          format: int64
-          minimum: 0
+          format: int32
+          maximum: 10000
+          minimum: 2
       responses:
         '200':
           description: The decimated signal
@@ -341,6 +358,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/OperatorView'
+        '400':
+          description: The body is not JSON
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
           description: Missing or invalid API key
           content:
@@ -349,6 +372,18 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '409':
           description: The tenant has an operator with this external_id
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body is larger than 64 KiB
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Not application/json
           content:
             application/problem+json:
               schema:
@@ -416,6 +451,12 @@ paths:
       responses:
         '204':
           description: Deleted
+        '400':
+          description: '`cascade` is not true or false'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
           description: Missing or invalid API key
           content:
@@ -461,6 +502,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/OperatorView'
+        '400':
+          description: The body is not JSON
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
           description: Missing or invalid API key
           content:
@@ -469,6 +516,18 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '404':
           description: No such operator for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body is larger than 64 KiB
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Not application/json
           content:
             application/problem+json:
               schema:
@@ -497,16 +556,18 @@ paths:
           type: string
       - name: from
         in: query
-        description: First day, YYYY-MM-DD (inclusive; open when absent).
+        description: First day, YYYY-MM-DD (inclusive; open when absent or empty).
         required: false
         schema:
           type: string
+          format: date
       - name: to
         in: query
-        description: Last day, YYYY-MM-DD (inclusive; open when absent).
+        description: Last day, YYYY-MM-DD (inclusive; open when absent or empty).
         required: false
         schema:
           type: string
+          format: date
       responses:
         '200':
           description: The days, oldest first
@@ -599,11 +660,15 @@ paths:
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: vehicle_id
         in: query
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: cursor
         in: query
         description: The previous page's `next_cursor`.
@@ -627,13 +692,19 @@ paths:
               schema:
                 $ref: '#/components/schemas/Page_RecordingSummary'
         '400':
-          description: A query parameter does not parse
+          description: A query parameter does not parse or is out of range
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '401':
           description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: A label filter is too long or holds control characters
           content:
             application/problem+json:
               schema:
@@ -657,20 +728,22 @@ paths:
         description: '`csv`, `json`, `raw-f32le` or `wav`; inferred from the content type or file name when absent.'
         required: false
         schema:
-          type: string
+          $ref: '#/components/schemas/Format'
       - name: units
         in: query
         description: '`m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s².'
         required: false
         schema:
-          type: string
+          $ref: '#/components/schemas/Units'
       - name: sample_rate_hz
         in: query
-        description: Required for raw-f32le and for CSV without a time column.
+        description: Required for raw-f32le and for CSV without a time column; above 0, at most 100 000 Hz.
         required: false
         schema:
           type: number
           format: double
+          maximum: 100000
+          exclusiveMinimum: 0
       - name: axis_map
         in: query
         description: Axis mapping to ISO basicentric axes, e.g. `x=-y,y=x,z=z`.
@@ -693,24 +766,37 @@ paths:
           type: boolean
       - name: file_name
         in: query
+        description: The file's name (its extension may tell the format); a label.
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: operator_id
         in: query
+        description: 'The operator''s `external_id`: 1 to 200 characters, no control characters.'
         required: false
         schema:
           type: string
+          maxLength: 200
+          minLength: 1
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: vehicle_id
         in: query
+        description: 'A label: at most 200 characters, no control characters.'
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: measured_at
         in: query
+        description: When it was measured (RFC 3339 names the operator's day); a label.
         required: false
         schema:
           type: string
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: Idempotency-Key
         in: header
         description: Makes a retried upload return the first result
@@ -776,8 +862,14 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '408':
+          description: The body stalled past the body idle timeout, or the upload took longer than the upload timeout
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '413':
-          description: Larger than the upload limit
+          description: Larger than the upload limit, or a `metadata` part over 64 KiB
           content:
             application/problem+json:
               schema:
@@ -789,7 +881,33 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '422':
-          description: The file is not a valid recording (with code, line, column, field)
+          description: The file is not a valid recording (with code, line, column, field), or a label is too long or holds control characters
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: The tenant has as many uploads in progress as it may (see Retry-After)
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+                format: int32
+                minimum: 0
+              description: Seconds to wait
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The node has as many uploads in progress as it takes (see Retry-After)
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+                format: int32
+                minimum: 0
+              description: Seconds to wait
           content:
             application/problem+json:
               schema:
@@ -1358,21 +1476,34 @@ components:
           - number
           - 'null'
           format: double
+          description: 'b, years: 0 to 98, and b + n below 98.5 [default: 20].'
+          maximum: 98
+          minimum: 0
         daily_exposure_h:
           type:
           - number
           - 'null'
           format: double
+          description: 't_d, hours: above 0, at most 24 [default: 8].'
+          maximum: 24
+          exclusiveMinimum: 0
         days_per_year:
           type:
           - number
           - 'null'
           format: double
+          description: 'N, days a year: above 0, at most 366 [default: 240].'
+          maximum: 366
+          exclusiveMinimum: 0
         exposure_years:
           type:
           - number
           - 'null'
           format: double
+          description: 'n, whole years: 1 to 98, and b + n below 98.5 [default: 45].'
+          multipleOf: 1
+          maximum: 98
+          minimum: 1
       additionalProperties: false
     ExposureSection:
       type: object
@@ -1890,44 +2021,58 @@ components:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
           description: 1900 to the current year.
+          minimum: 1900
         body_mass_kg:
           type:
           - number
           - 'null'
           format: double
           description: 30 to 250 kg.
+          maximum: 250
+          minimum: 30
         days_per_year:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
           description: 1 to 366 (default 240).
+          maximum: 366
+          minimum: 1
         display_name:
           type:
           - string
           - 'null'
+          description: At most 200 characters without control characters.
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
         exposure_start_year:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
           description: 1900 to the current year, not before `birth_year`.
+          minimum: 1900
         external_id:
           type: string
           description: 1 to 200 characters without control characters; unique per tenant.
+          maxLength: 200
+          minLength: 1
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
         retirement_age:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
           description: 1 to 98 years (default 65).
+          maximum: 98
+          minimum: 1
         sex:
-          type:
-          - string
-          - 'null'
-          description: '`male` or `female`.'
+          oneOf:
+          - $ref: '#/components/schemas/Sex'
+            description: '`male` or `female`.'
+          - type: 'null'
       additionalProperties: false
     OperatorId:
       type: string
@@ -1942,35 +2087,45 @@ components:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
+          minimum: 1900
         body_mass_kg:
           type:
           - number
           - 'null'
           format: double
+          maximum: 250
+          minimum: 30
         days_per_year:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
+          maximum: 366
+          minimum: 1
         display_name:
           type:
           - string
           - 'null'
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
         exposure_start_year:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
+          minimum: 1900
         retirement_age:
           type:
           - integer
           - 'null'
-          format: int64
+          format: int32
+          maximum: 98
+          minimum: 1
         sex:
-          type:
-          - string
-          - 'null'
+          oneOf:
+          - $ref: '#/components/schemas/Sex'
+          - type: 'null'
       additionalProperties: false
     OperatorView:
       type: object
@@ -2313,6 +2468,13 @@ components:
       - unsupported_media_type
       - idempotency_key_reused
       - queue_full
+      - invalid_label
+      - malformed_request
+      - uri_too_long
+      - headers_too_large
+      - request_timeout
+      - too_many_uploads
+      - server_busy
       - unknown_recording
       - unknown_assessment
       - unknown_series_signal
@@ -2681,7 +2843,11 @@ components:
           - number
           - 'null'
           format: double
-          description: 'Years, above 0 and at most 120 [default: age_start_years + exposure_years].'
+          description: |-
+            Years, above 0, at most 120 and not below `age_start_years` [default: age_start_years +
+            exposure_years].
+          maximum: 120
+          exclusiveMinimum: 0
         body_mass_kg:
           type:
           - number

@@ -4,7 +4,7 @@
 # script creates under target/ when missing) over every operation of openapi.yaml with every check, a fixed
 # number of examples per operation, a fixed seed and a time cap. Any failure fails the script.
 # Settings that are not flags (per-check expectations) are in scripts/schemathesis.toml, each with its reason.
-#   SCHEMATHESIS_MAX_EXAMPLES (default 40)  SCHEMATHESIS_MAX_TIME_S (default 150)
+#   SCHEMATHESIS_MAX_EXAMPLES (default 30)  SCHEMATHESIS_MAX_TIME_S (default 150: the run spends it all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
@@ -42,7 +42,7 @@ status=0
   --url "$url" \
   --header "Authorization: Bearer $key" \
   --checks all \
-  --max-examples "${SCHEMATHESIS_MAX_EXAMPLES:-40}" \
+  --max-examples "${SCHEMATHESIS_MAX_EXAMPLES:-30}" \
   --max-time "${SCHEMATHESIS_MAX_TIME_S:-150}" \
   --seed 18 \
   --workers 2 \

@@ -249,7 +249,10 @@ pub struct ExposureInput {
     #[cfg_attr(feature = "openapi", schema(minimum = 0, maximum = 98))]
     pub age_start_years: Option<f64>,
     /// n, whole years: 1 to 98, and b + n below 98.5 [default: 45].
-    #[cfg_attr(feature = "openapi", schema(minimum = 1, maximum = 98, multiple_of = 1))]
+    #[cfg_attr(
+        feature = "openapi",
+        schema(minimum = 1, maximum = 98, multiple_of = 1)
+    )]
     pub exposure_years: Option<f64>,
 }
 
@@ -333,8 +336,14 @@ mod tests {
         assert_eq!(below.field, "age_years");
         assert!(below.message.contains("25"), "{}", below.message);
         // At the start and within the exposure: the subject is accepted.
-        assert_eq!(Subject::new(Some(25.0), None, &e).unwrap().age_years(), 25.0);
-        assert_eq!(Subject::new(Some(30.0), None, &e).unwrap().age_years(), 30.0);
+        assert_eq!(
+            Subject::new(Some(25.0), None, &e).unwrap().age_years(),
+            25.0
+        );
+        assert_eq!(
+            Subject::new(Some(30.0), None, &e).unwrap().age_years(),
+            30.0
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@
 use super::auth::Tenant;
 use super::error::{ApiError, Missing, Problem, ResultExt, job_problem};
 use super::json_body::ApiJson;
+use super::query::{ApiQuery, max_points, page_limit};
 use super::{ApiContext, Page};
 use crate::ids::{AssessmentId, RecordingId};
 use crate::jobs::Status;
@@ -12,7 +13,6 @@ use crate::store::assessments::{AssessmentFilter, AssessmentRow, Enqueue};
 use crate::timestamp::Timestamp;
 use axum::Json;
 use axum::extract::{Path, State};
-use super::query::{ApiQuery, max_points, page_limit};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};

@@ -148,9 +148,8 @@ impl ProblemCode {
             RequestTimeout => "request-timeout",
             TooManyUploads => "too-many-requests",
             ServerBusy => "server-busy",
-            InvalidBody | InvalidLabel | InvalidInput | DayExceeds24h | InvalidOperator | InvalidDayFigures => {
-                "validation"
-            }
+            InvalidBody | InvalidLabel | InvalidInput | DayExceeds24h | InvalidOperator
+            | InvalidDayFigures => "validation",
             PayloadTooLarge => "payload-too-large",
             UnsupportedMediaType => "unsupported-media-type",
             IdempotencyKeyReused => "idempotency-key-reused",

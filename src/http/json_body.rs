@@ -3,9 +3,9 @@
 
 use super::error::ApiError;
 use axum::body::{Body, Bytes};
-use http_body_util::Limited;
 use axum::extract::{FromRequest, Request};
 use axum::http::{StatusCode, header};
+use http_body_util::Limited;
 use serde::de::DeserializeOwned;
 
 /// The largest JSON body: an assessment or operator is a few hundred bytes, so 64 KiB leaves room for any
@@ -42,6 +42,15 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequest<S> for ApiJson<T> {
                 }
             }
         })?;
+        // Every body of this API is an object; serde would also take a struct from an array of its fields.
+        if let Some(&first) = bytes.iter().find(|b| !b.is_ascii_whitespace())
+            && first == b'['
+        {
+            return Err(ApiError::InvalidBody {
+                field: None,
+                detail: "the body must be a JSON object, not an array".into(),
+            });
+        }
         let mut de = serde_json::Deserializer::from_slice(&bytes);
         let parsed = serde_path_to_error::deserialize::<_, T>(&mut de);
         if parsed.is_ok()

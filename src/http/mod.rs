@@ -19,10 +19,10 @@ pub mod operators;
 pub mod ops;
 /// SVG plots of an assessment (plotters).
 pub mod plots;
-/// hyper's own error responses (400, 414, 431 before the router) rewritten as problem documents.
-pub mod raw_errors;
 /// `ApiQuery<T>`: query strings whose refusals are problems naming the parameter; bounded page sizes.
 pub mod query;
+/// hyper's own error responses (400, 414, 431 before the router) rewritten as problem documents.
+pub mod raw_errors;
 /// Recordings: upload (streamed into chunked storage), get, list, delete.
 pub mod recordings;
 /// Target length, header size and body idle timeout of every request.

@@ -5,6 +5,7 @@
 use super::auth::Tenant;
 use super::error::{ApiError, Missing, Problem, ResultExt};
 use super::json_body::ApiJson;
+use super::query::{ApiQuery, page_limit};
 use super::{ApiContext, Page};
 use crate::ids::{AssessmentId, OperatorId, RecordingId};
 use crate::store::StoreError;
@@ -14,7 +15,6 @@ use crate::store::operators::{
 use crate::timestamp::Timestamp;
 use axum::Json;
 use axum::extract::{Path, State};
-use super::query::{ApiQuery, page_limit};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use chrono::{DateTime, Datelike, NaiveDate, Utc};
@@ -70,7 +70,11 @@ impl From<Operator> for OperatorView {
 #[serde(deny_unknown_fields)]
 pub struct NewOperator {
     /// 1 to 200 characters without control characters; unique per tenant.
-    #[schema(min_length = 1, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
+    #[schema(
+        min_length = 1,
+        max_length = 200,
+        pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$"
+    )]
     pub external_id: String,
     /// At most 200 characters without control characters.
     #[schema(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
@@ -136,7 +140,9 @@ impl<'de> Deserialize<'de> for WholeNumber {
         }
         match n.as_f64() {
             Some(f) if f.fract() == 0.0 && f.abs() < 9.2e18 => Ok(Self(f as i64)),
-            _ => Err(serde::de::Error::custom(format!("{n} is not a whole number in range"))),
+            _ => Err(serde::de::Error::custom(format!(
+                "{n} is not a whole number in range"
+            ))),
         }
     }
 }
@@ -281,7 +287,10 @@ impl OperatorPatch {
         RawProfile {
             display_name: self.display_name.unwrap_or(p.display_name),
             sex: self.sex.unwrap_or(p.sex.map(|s| s.to_string())),
-            birth_year: self.birth_year.map(whole).unwrap_or(p.birth_year.map(i64::from)),
+            birth_year: self
+                .birth_year
+                .map(whole)
+                .unwrap_or(p.birth_year.map(i64::from)),
             exposure_start_year: self
                 .exposure_start_year
                 .map(whole)
@@ -532,7 +541,7 @@ pub struct DayView {
 }
 
 fn parse_date(field: &str, v: Option<&str>) -> Result<Option<NaiveDate>, ApiError> {
-    v.filter(|s| !s.is_empty()).map(|s| {
+    v.map(|s| {
         NaiveDate::parse_from_str(s, "%Y-%m-%d").map_err(|e| ApiError::InvalidQuery {
             field: field.to_owned(),
             detail: format!("{field}: {s:?} is not a YYYY-MM-DD date: {e}"),
@@ -670,10 +679,10 @@ async fn days_of(
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct DaysQuery {
-    /// First day, YYYY-MM-DD (inclusive; open when absent or empty).
+    /// First day, YYYY-MM-DD (inclusive; open when absent).
     #[param(format = Date)]
     pub from: Option<String>,
-    /// Last day, YYYY-MM-DD (inclusive; open when absent or empty).
+    /// Last day, YYYY-MM-DD (inclusive; open when absent).
     #[param(format = Date)]
     pub to: Option<String>,
 }

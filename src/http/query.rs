@@ -17,23 +17,21 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for ApiQuery<T> {
     async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, ApiError> {
         let query = parts.uri.query().unwrap_or_default();
         let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(query.as_bytes()));
-        serde_path_to_error::deserialize(de)
-            .map(Self)
-            .map_err(|e| {
-                let field = e.path().to_string();
-                let inner = e.into_inner();
-                if field == "." {
-                    ApiError::InvalidQuery {
-                        field: String::new(),
-                        detail: format!("query string: {inner}"),
-                    }
-                } else {
-                    ApiError::InvalidQuery {
-                        detail: format!("{field}: {inner}"),
-                        field,
-                    }
+        serde_path_to_error::deserialize(de).map(Self).map_err(|e| {
+            let field = e.path().to_string();
+            let inner = e.into_inner();
+            if field == "." {
+                ApiError::InvalidQuery {
+                    field: String::new(),
+                    detail: format!("query string: {inner}"),
                 }
-            })
+            } else {
+                ApiError::InvalidQuery {
+                    detail: format!("{field}: {inner}"),
+                    field,
+                }
+            }
+        })
     }
 }
 
@@ -61,6 +59,8 @@ fn bounded<'de, D: Deserializer<'de>>(d: D, lo: u32, hi: u32) -> Result<Option<u
         .filter(|n| (lo..=hi).contains(n))
         .map(Some)
         .ok_or_else(|| {
-            serde::de::Error::custom(format!("must be a whole number from {lo} to {hi}, got {text:?}"))
+            serde::de::Error::custom(format!(
+                "must be a whole number from {lo} to {hi}, got {text:?}"
+            ))
         })
 }

@@ -4,6 +4,7 @@
 
 use super::auth::Tenant;
 use super::error::{ApiError, Missing, Problem, ResultExt};
+use super::query::{ApiQuery, page_limit};
 use super::upload::Feeder;
 use super::{ApiContext, Page};
 use crate::ids::RecordingId;
@@ -14,7 +15,6 @@ use crate::store::recordings::{
 use crate::timestamp::Timestamp;
 use axum::Json;
 use axum::extract::{FromRequest, Multipart, Path, Request, State};
-use super::query::{ApiQuery, page_limit};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use futures_util::StreamExt;
@@ -50,7 +50,11 @@ pub struct UploadQuery {
     #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub file_name: Option<String>,
     /// The operator's `external_id`: 1 to 200 characters, no control characters.
-    #[param(min_length = 1, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
+    #[param(
+        min_length = 1,
+        max_length = 200,
+        pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$"
+    )]
     pub operator_id: Option<String>,
     /// A label: at most 200 characters, no control characters.
     #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
@@ -176,7 +180,11 @@ impl From<RecordingMeta> for RecordingSummary {
 #[derive(Debug, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UploadMetadata {
-    #[schema(min_length = 1, max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
+    #[schema(
+        min_length = 1,
+        max_length = 200,
+        pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$"
+    )]
     pub operator_id: Option<String>,
     #[schema(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
     pub vehicle_id: Option<String>,

@@ -74,7 +74,9 @@ async fn worker_loop(worker: String, mut ctx: WorkerContext, thread: ComputeThre
         match ctx.queue.claim(&worker).await {
             Ok(Some(job)) => {
                 let span = tracing::info_span!("job", job = %job.id, attempt = job.attempt, worker = %worker);
-                run_job(&worker, &mut ctx, &thread, job).instrument(span).await
+                run_job(&worker, &mut ctx, &thread, job)
+                    .instrument(span)
+                    .await
             }
             Ok(None) => {
                 let notify = ctx.notify.clone();

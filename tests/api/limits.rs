@@ -41,7 +41,10 @@ async fn errors_raised_before_the_router_are_problems() {
     )
     .await;
     let (status, p) = raw_problem(&answer);
-    assert_eq!((status, p["code"].as_str()), (400, Some("malformed_request")));
+    assert_eq!(
+        (status, p["code"].as_str()),
+        (400, Some("malformed_request"))
+    );
     // More than 100 headers: hyper's 431.
     let mut many = String::from("GET /healthz HTTP/1.1\r\nHost: x\r\n");
     for i in 0..120 {
@@ -49,14 +52,20 @@ async fn errors_raised_before_the_router_are_problems() {
     }
     many.push_str("\r\n");
     let (status, p) = raw_problem(&raw(&app.address, many.as_bytes()).await);
-    assert_eq!((status, p["code"].as_str()), (431, Some("headers_too_large")));
+    assert_eq!(
+        (status, p["code"].as_str()),
+        (431, Some("headers_too_large"))
+    );
     // A 70 KiB target: hyper's 414.
     let long = format!("GET /{} HTTP/1.1\r\nHost: x\r\n\r\n", "a".repeat(70 * 1024));
     let (status, p) = raw_problem(&raw(&app.address, long.as_bytes()).await);
     assert_eq!((status, p["code"].as_str()), (414, Some("uri_too_long")));
     // A 10 KiB query string and 40 KiB in a few headers: the router's own 414 and 431.
     let r = app
-        .get(&format!("/api/v1/recordings?vehicle_id={}", "v".repeat(10 * 1024)))
+        .get(&format!(
+            "/api/v1/recordings?vehicle_id={}",
+            "v".repeat(10 * 1024)
+        ))
         .send()
         .await
         .unwrap();
@@ -92,12 +101,19 @@ async fn labels_are_bounded_and_named() {
     let body = json_recording(100, 100.0);
     let long = "o".repeat(201);
     let p = problem(
-        app.upload(body.clone(), "application/json", &format!("?operator_id={long}"))
-            .await,
+        app.upload(
+            body.clone(),
+            "application/json",
+            &format!("?operator_id={long}"),
+        )
+        .await,
         422,
     )
     .await;
-    assert_eq!((p["code"].as_str(), p["field"].as_str()), (Some("invalid_label"), Some("operator_id")));
+    assert_eq!(
+        (p["code"].as_str(), p["field"].as_str()),
+        (Some("invalid_label"), Some("operator_id"))
+    );
     assert!(p["detail"].as_str().unwrap().contains("200"), "{p}");
     let p = problem(
         app.upload(body.clone(), "application/json", "?vehicle_id=loader%013")
@@ -108,8 +124,12 @@ async fn labels_are_bounded_and_named() {
     assert_eq!(p["field"], "vehicle_id");
     // 200 characters is the limit, not beyond it.
     let at_limit = "v".repeat(200);
-    app.upload_ok(body.clone(), "application/json", &format!("?vehicle_id={at_limit}"))
-        .await;
+    app.upload_ok(
+        body.clone(),
+        "application/json",
+        &format!("?vehicle_id={at_limit}"),
+    )
+    .await;
     // In the metadata part too.
     let form = reqwest::multipart::Form::new()
         .part(
@@ -122,7 +142,12 @@ async fn labels_are_bounded_and_named() {
             "file",
             reqwest::multipart::Part::bytes(body.clone().into_bytes()).file_name("r.json"),
         );
-    let r = app.post("/api/v1/recordings").multipart(form).send().await.unwrap();
+    let r = app
+        .post("/api/v1/recordings")
+        .multipart(form)
+        .send()
+        .await
+        .unwrap();
     assert_eq!(problem(r, 422).await["field"], "measured_at");
     // And in the list filters.
     let r = app
@@ -146,7 +171,12 @@ async fn the_metadata_part_and_json_bodies_are_bounded_with_the_real_limit() {
             reqwest::multipart::Part::bytes(json_recording(100, 100.0).into_bytes())
                 .file_name("r.json"),
         );
-    let r = app.post("/api/v1/recordings").multipart(form).send().await.unwrap();
+    let r = app
+        .post("/api/v1/recordings")
+        .multipart(form)
+        .send()
+        .await
+        .unwrap();
     let p = problem(r, 413).await;
     assert_eq!(p["code"], "payload_too_large");
     assert_eq!(
@@ -156,12 +186,24 @@ async fn the_metadata_part_and_json_bodies_are_bounded_with_the_real_limit() {
     let r = app
         .post("/api/v1/assessments")
         .header("content-type", "application/json")
-        .body(format!(r#"{{"recording_id": "{}"}}"#, "x".repeat(70 * 1024)))
+        .body(format!(
+            r#"{{"recording_id": "{}"}}"#,
+            "x".repeat(70 * 1024)
+        ))
         .send()
         .await
         .unwrap();
     let p = problem(r, 413).await;
     assert_eq!(p["detail"], "the JSON body exceeds the limit of 64 KiB");
+    // A body is an object: serde would take a struct from an array of its fields.
+    let r = app
+        .post("/api/v1/operators")
+        .header("content-type", "application/json")
+        .body(r#"["op-1", null]"#)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(problem(r, 422).await["code"], "invalid_body");
     app.stop().await;
 }
 
@@ -175,13 +217,24 @@ async fn query_values_outside_the_declared_ranges_are_400() {
             .await
             .unwrap();
         let p = problem(r, 400).await;
-        assert_eq!((p["code"].as_str(), p["field"].as_str()), (Some("invalid_query"), Some("limit")), "{bad}: {p}");
+        assert_eq!(
+            (p["code"].as_str(), p["field"].as_str()),
+            (Some("invalid_query"), Some("limit")),
+            "{bad}: {p}"
+        );
     }
-    for path in ["/api/v1/assessments?limit=0", "/api/v1/operators?limit=100000"] {
+    for path in [
+        "/api/v1/assessments?limit=0",
+        "/api/v1/operators?limit=100000",
+    ] {
         let r = app.get(path).send().await.unwrap();
         assert_eq!(problem(r, 400).await["field"], "limit", "{path}");
     }
-    let ok = app.get("/api/v1/recordings?limit=500").send().await.unwrap();
+    let ok = app
+        .get("/api/v1/recordings?limit=500")
+        .send()
+        .await
+        .unwrap();
     assert_eq!(ok.status(), 200);
     // max_points 2..=10000; the assessment need not exist for the query to be refused first.
     for bad in ["1", "10001", "18446744073709551616"] {
@@ -213,7 +266,10 @@ async fn an_age_below_the_start_of_exposure_is_422() {
             "exposure": {"age_start_years": 25}, "subject": {"age_years": 22}}))
         .await;
     let p = problem(r, 422).await;
-    assert_eq!((p["code"].as_str(), p["field"].as_str()), (Some("invalid_input"), Some("subject.age_years")));
+    assert_eq!(
+        (p["code"].as_str(), p["field"].as_str()),
+        (Some("invalid_input"), Some("subject.age_years"))
+    );
     assert!(p["detail"].as_str().unwrap().contains("25"), "{p}");
     let r = app
         .assess(serde_json::json!({"recording_id": id,

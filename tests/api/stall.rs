@@ -29,7 +29,9 @@ async fn read_until_closed(mut s: TcpStream, within: Duration) -> (String, Optio
     let deadline = tokio::time::Instant::now() + within;
     loop {
         match tokio::time::timeout_at(deadline, s.read(&mut buf)).await {
-            Ok(Ok(0)) | Ok(Err(_)) => return (String::from_utf8_lossy(&out).into(), Some(Instant::now())),
+            Ok(Ok(0)) | Ok(Err(_)) => {
+                return (String::from_utf8_lossy(&out).into(), Some(Instant::now()));
+            }
             Ok(Ok(n)) => out.extend_from_slice(&buf[..n]),
             Err(_) => return (String::from_utf8_lossy(&out).into(), None),
         }
@@ -59,7 +61,13 @@ async fn hundreds_of_stalled_connections_do_not_stall_uploads_or_assessments() {
     let addr = socket_addr(&app.address);
     let mut attacker_keys = Vec::new();
     for t in 0..ATTACKER_TENANTS {
-        attacker_keys.push(app.store.create_key(&format!("attacker-{t}")).await.unwrap().1);
+        attacker_keys.push(
+            app.store
+                .create_key(&format!("attacker-{t}"))
+                .await
+                .unwrap()
+                .1,
+        );
     }
 
     let opened = Instant::now();
@@ -132,13 +140,19 @@ async fn hundreds_of_stalled_connections_do_not_stall_uploads_or_assessments() {
     for (text, _) in &refused {
         let lower = text.to_ascii_lowercase();
         assert!(lower.contains("retry-after: 5"), "{text}");
-        assert!(lower.contains("content-type: application/problem+json"), "{text}");
+        assert!(
+            lower.contains("content-type: application/problem+json"),
+            "{text}"
+        );
         assert!(text.contains(r#""code":"too_many_uploads""#), "{text}");
     }
     for (text, closed) in &timed_out {
         assert!(text.contains(r#""code":"request_timeout""#), "{text}");
         let after = closed.expect("closed after the 408").duration_since(opened);
-        assert!(after.as_secs_f64() >= TIMEOUT_S - 0.5, "408 after {after:?}");
+        assert!(
+            after.as_secs_f64() >= TIMEOUT_S - 0.5,
+            "408 after {after:?}"
+        );
     }
     // Every half head was dropped, without an answer, once the header timeout passed (not before).
     let mut latest = 0.0f64;
