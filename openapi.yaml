@@ -556,14 +556,14 @@ paths:
           type: string
       - name: from
         in: query
-        description: First day, YYYY-MM-DD (inclusive; open when absent or empty).
+        description: First day, YYYY-MM-DD (inclusive; open when absent).
         required: false
         schema:
           type: string
           format: date
       - name: to
         in: query
-        description: Last day, YYYY-MM-DD (inclusive; open when absent or empty).
+        description: Last day, YYYY-MM-DD (inclusive; open when absent).
         required: false
         schema:
           type: string

@@ -148,6 +148,6 @@ async fn an_oversized_json_body_is_413_naming_the_limit() {
         .unwrap();
     let p = problem(r, 413).await;
     assert_eq!(p["code"], "payload_too_large");
-    assert!(p["detail"].as_str().unwrap().contains("2 MiB"), "{p}");
+    assert!(p["detail"].as_str().unwrap().contains("64 KiB"), "{p}");
     app.stop().await;
 }
