@@ -5,8 +5,9 @@ use super::ApiContext;
 use super::auth::Tenant;
 use super::error::{ApiError, Missing, Problem};
 use super::operators::{DaysQuery, load_operator, parse_range};
+use super::query::ApiQuery;
 use crate::days::{DayView, operator_days, working_life_of};
-use axum::extract::{Path, Query, State};
+use axum::extract::{Path, State};
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use chrono::Utc;
@@ -251,7 +252,7 @@ pub async fn operator_plot(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path((id, file)): Path<(String, String)>,
-    Query(q): Query<DaysQuery>,
+    ApiQuery(q): ApiQuery<DaysQuery>,
 ) -> Result<Response, ApiError> {
     let operator = load_operator(&ctx, &tenant, &id).await?;
     let today = Utc::now().date_naive();
