@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the dashboard's browser test (tests/dashboard.rs) needs, only when it is missing:
 # Debian's chromium (/usr/bin/chromium), and playwright-core and axe-core from npm (tests/browser/node_modules,
-# exactly as pinned in tests/browser/package-lock.json), and moto's S3-compatible server (PyPI) for the s3:// test.
+# exactly as pinned in tests/browser/package-lock.json), and moto's S3-compatible server (PyPI) for the s3:// test,
+# and Debian's poppler-utils for the PDF tests.
 # Safe to run again and again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,4 +27,13 @@ if [ ! -x "$moto/bin/moto_server" ]; then
   echo "install-test-deps: moto[server] into $moto" >&2
   python3 -m venv "$moto"
   "$moto/bin/pip" install --quiet --disable-pip-version-check "moto[server]==5.1.22"
+fi
+
+# pdftotext, pdftoppm and pdfinfo for the PDF report tests (tests/pdf_report.rs, tests/api/reports.rs).
+if ! command -v pdftotext >/dev/null || ! command -v pdftoppm >/dev/null || ! command -v pdfinfo >/dev/null; then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "install-test-deps: installing Debian's poppler-utils" >&2
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y poppler-utils
 fi

@@ -6,8 +6,12 @@
 //! Exit codes: 0 report printed; 2 the input or an option is wrong (one line on stderr naming the file and,
 //! for a bad recording, the line and column); 1 anything else (an I/O failure writing the output).
 
+use crate::pdf::{self, AssessmentDocument, Paper, RecordingInfo};
 use crate::pipeline;
 use crate::series_csv::CsvSink;
+use sha2::{Digest, Sha256};
+use spinedose_core::spine::{DecimatingSink, SeriesRow};
+use std::io::Read;
 use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use spinedose_core::condition::GravityRemoval;
@@ -103,6 +107,14 @@ pub struct AnalyzeArgs {
     /// Write the full-rate model time series as CSV to this file (streamed while the model runs).
     #[arg(long, value_name = "OUT.csv")]
     pub series: Option<PathBuf>,
+    /// Also write the report as a PDF to this file (the recording, figures with their classes, per-axis
+    /// tables, plots, methods; the file's SHA-256).
+    #[arg(long, value_name = "OUT.pdf")]
+    pub pdf: Option<PathBuf>,
+    /// Paper of the PDF report.
+    #[arg(long, value_name = "a4|letter", default_value = "a4",
+          value_parser = named::<Paper>(Paper::NAMES))]
+    pub paper: Paper,
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
@@ -184,14 +196,29 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         resample_irregular: args.resample_irregular,
         scale_ms2_per_unit: args.scale_ms2_per_unit.clone(),
     };
-    let decoded = if name == "-" {
-        pipeline::decode(std::io::stdin().lock(), &ingest)
+    // The PDF names the input by its SHA-256: hashed while it is decoded, to its last byte.
+    let decode = |reader: &mut dyn Read| -> Result<(spinedose_core::ingest::Decoded, String), String> {
+        let mut hashing = Hashing {
+            inner: reader,
+            hasher: args.pdf.as_ref().map(|_| Sha256::new()),
+        };
+        let decoded = pipeline::decode(&mut hashing, &ingest).map_err(|e| e.to_string())?;
+        if args.pdf.is_some() {
+            std::io::copy(&mut hashing, &mut std::io::sink())
+                .map_err(|e| format!("cannot read: {e}"))?;
+        }
+        let sha256 = hashing.hasher.map(|h| hex::encode(h.finalize()));
+        Ok((decoded, sha256.unwrap_or_default()))
+    };
+    let (decoded, sha256) = if name == "-" {
+        decode(&mut std::io::stdin().lock())
     } else {
-        let file = std::fs::File::open(&args.file)
+        let mut file = std::fs::File::open(&args.file)
             .map_err(|e| usage(format!("{name}: cannot open: {e}")))?;
-        pipeline::decode(file, &ingest)
+        decode(&mut file)
     }
     .map_err(|e| usage(format!("{name}: {e}")))?;
+    let source = decoded.source.clone();
 
     let mut csv = match &args.series {
         Some(path) => Some(
@@ -200,16 +227,32 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         ),
         None => None,
     };
+    // The PDF's plots: the model series decimated exactly as the service stores them.
+    let mut kept = args.pdf.as_ref().map(|_| {
+        DecimatingSink::new(
+            decoded.recording.len(),
+            decoded.recording.rate().hz(),
+            pipeline::STORED_SERIES_POINTS,
+        )
+    });
+    let mut tee = Tee {
+        csv: csv.as_mut(),
+        kept: kept.as_mut(),
+    };
+    let any_sink = tee.csv.is_some() || tee.kept.is_some();
     let report = pipeline::assess(
         decoded.recording,
         decoded.source.warnings,
         &options,
-        csv.as_mut().map(|s| s as &mut (dyn SeriesSink + Send)),
+        any_sink.then_some(&mut tee as &mut (dyn SeriesSink + Send)),
         &mut |_| {},
     );
     if let (Some(path), Some(csv)) = (&args.series, csv) {
         csv.finish()
             .map_err(|e| io_failure(format!("{}: cannot write series: {e}", path.display())))?;
+    }
+    if let (Some(path), Some(kept)) = (&args.pdf, kept) {
+        write_pdf(path, args, &name, &source, sha256, &report, &options, kept)?;
     }
     let json = if args.pretty {
         serde_json::to_string_pretty(&report)
@@ -232,4 +275,75 @@ fn cli_flag(field: &str) -> &str {
         "body_mass_kg" => "body-mass-kg",
         other => other,
     }
+}
+
+/// A reader that hashes what passes through it (when there is a hasher: only `--pdf` needs the hash,
+/// and SHA-256 of a 1 GB file would cost the plain report seconds).
+struct Hashing<'a> {
+    inner: &'a mut dyn Read,
+    hasher: Option<Sha256>,
+}
+
+impl Read for Hashing<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        if let Some(hasher) = &mut self.hasher {
+            hasher.update(&buf[..n]);
+        }
+        Ok(n)
+    }
+}
+
+/// The model's rows to the `--series` CSV and to the PDF's plots, whichever are asked for.
+struct Tee<'a> {
+    csv: Option<&'a mut CsvSink>,
+    kept: Option<&'a mut DecimatingSink>,
+}
+
+impl SeriesSink for Tee<'_> {
+    fn push(&mut self, row: &SeriesRow) {
+        if let Some(csv) = self.csv.as_deref_mut() {
+            csv.push(row);
+        }
+        if let Some(kept) = self.kept.as_deref_mut() {
+            kept.push(row);
+        }
+    }
+}
+
+/// `--pdf OUT.pdf`: the report as a document, the file named by its SHA-256.
+#[allow(clippy::too_many_arguments)]
+fn write_pdf(
+    path: &std::path::Path,
+    args: &AnalyzeArgs,
+    name: &str,
+    source: &spinedose_core::ingest::SourceInfo,
+    sha256: String,
+    report: &spinedose_core::report::Report,
+    options: &spinedose_core::assessment::AssessmentOptions,
+    kept: DecimatingSink,
+) -> Result<(), Failure> {
+    let recording = RecordingInfo {
+        file_name: Some(name.to_owned()),
+        measured_at: source.start_time.clone(),
+        format: source.format.to_string(),
+        units: source.units.to_string(),
+        channels: source.columns.clone(),
+        content_sha256: Some(sha256),
+        hash_of: "the file".into(),
+        ..RecordingInfo::default()
+    };
+    let series = kept.finish();
+    let doc = AssessmentDocument {
+        report,
+        recording: &recording,
+        figures: pdf::figures(report, &options.constants_2018, &series),
+        assessment_id: None,
+        assessed_at: None,
+        generated_at: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+    };
+    let bytes = pdf::render_assessment(&doc, args.paper)
+        .map_err(|e| io_failure(format!("cannot make the PDF: {e}")))?;
+    std::fs::write(path, bytes)
+        .map_err(|e| io_failure(format!("{}: cannot write the PDF: {e}", path.display())))
 }

@@ -17,8 +17,12 @@ pub mod http;
 pub mod ids;
 /// The durable job queue (a job row per assessment, leases) and the bounded blocking worker pool.
 pub mod jobs;
+/// PDF reports of an assessment and of an operator's days (krilla, embedded fonts, vector plots).
+pub mod pdf;
 /// The one pipeline of the CLI and the service: decode a recording, assess it.
 pub mod pipeline;
+/// The SVG plots of an assessment, shared by the API and the PDF report.
+pub mod plots;
 /// Streaming the model's full-rate time series as CSV (`analyze --series`).
 pub mod series_csv;
 /// Building the application (database, workers, listener) and running it until a shutdown signal.

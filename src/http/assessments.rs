@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use spinedose_core::condition::GravityRemoval;
 use spinedose_core::decimate::{SeriesPoints, decimate};
 use spinedose_core::options::{AssessmentInput, OptionsInput};
+use spinedose_core::report::Report;
 use spinedose_core::spine::{SIGNALS, unit};
 use spinedose_core::{ExposureInput, SubjectInput};
 use utoipa::{IntoParams, ToSchema};
@@ -205,12 +206,67 @@ pub struct ListAssessmentsQuery {
     pub limit: Option<u32>,
 }
 
+/// The columns of the assessment list as CSV, in order, with their meaning (the OpenAPI description).
+pub const ASSESSMENT_CSV_COLUMNS: &str = "id,recording_id,status,created_at,finished_at,a8_ms2,a8_axis,\
+a8_x_ms2,a8_y_ms2,a8_z_ms2,vdv_ms175,vdv_axis,eu_a8,eu_vdv,s_ed_mpa,s_ed_risk,r,r_risk,s_d_2018_mpa,r_2018,\
+p_injury_2018,l5s1_force_max_n,irf_max_percent";
+
+/// One CSV row of the assessment list: the headline figures of a done assessment, empty cells otherwise
+/// (and for sections that are null for the recording).
+fn csv_row(row: &AssessmentRow) -> Result<Vec<String>, ApiError> {
+    use super::csv::cell;
+    let report: Option<Report> = row
+        .report
+        .as_deref()
+        .map(serde_json::from_str)
+        .transpose()
+        .map_err(|e| ApiError::Internal(format!("stored report of {}: {e}", row.id)))?;
+    let iso1 = report.as_ref().and_then(|r| r.iso2631_1.as_ref());
+    let iso5 = report.as_ref().and_then(|r| r.iso2631_5.as_ref());
+    let iso18 = report.as_ref().and_then(|r| r.iso2631_5_2018.as_ref());
+    let spine = report.as_ref().and_then(|r| r.spine.as_ref());
+    let irf = report
+        .as_ref()
+        .and_then(|r| r.irf.as_ref())
+        .and_then(|i| i.model.as_ref());
+    Ok(vec![
+        row.id.to_string(),
+        row.recording_id.to_string(),
+        cell(&Some(row.status)),
+        row.created_at.to_string(),
+        cell(&row.finished_at.map(|t| t.to_string())),
+        cell(&iso1.map(|s| s.a8_ms2)),
+        cell(&iso1.map(|s| s.a8_axis)),
+        cell(&iso1.map(|s| s.axes.x.a8_ms2)),
+        cell(&iso1.map(|s| s.axes.y.a8_ms2)),
+        cell(&iso1.map(|s| s.axes.z.a8_ms2)),
+        cell(&iso1.map(|s| s.vdv_daily_ms175)),
+        cell(&iso1.map(|s| s.vdv_axis)),
+        cell(&iso1.map(|s| s.eu_2002_44.a8)),
+        cell(&iso1.map(|s| s.eu_2002_44.vdv)),
+        cell(&iso5.map(|s| s.s_ed_mpa)),
+        cell(&iso5.map(|s| s.s_ed_risk)),
+        cell(&iso5.map(|s| s.r)),
+        cell(&iso5.map(|s| s.r_risk)),
+        cell(&iso18.map(|s| s.s_d_mpa)),
+        cell(&iso18.map(|s| s.r)),
+        cell(&iso18.map(|s| s.p_injury)),
+        cell(&spine.map(|s| s.l5s1_force_n.max)),
+        cell(&irf.map(|m| m.max_percent)),
+    ])
+}
+
 /// List assessments, newest first.
+///
+/// With `Accept: text/csv`, one row per assessment with its headline figures (the columns below), and the
+/// next page's address in a `Link: <…>; rel="next"` header.
 #[utoipa::path(
     get, path = "/api/v1/assessments", tag = "assessments",
     params(ListAssessmentsQuery),
     responses(
-        (status = 200, description = "One page of assessments", body = Page<AssessmentView>),
+        (status = 200, description = "One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model's maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%).", content(
+            (Page<AssessmentView> = "application/json"), (String = "text/csv"),
+        )),
         (status = 400, description = "A query parameter does not parse", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
     ),
@@ -220,23 +276,61 @@ pub async fn list(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Query(q): Query<ListAssessmentsQuery>,
-) -> Result<Json<Page<AssessmentView>>, ApiError> {
+    headers: axum::http::HeaderMap,
+) -> Result<Response, ApiError> {
     let filter = AssessmentFilter {
         status: q.status,
-        recording_id: q.recording_id,
-        operator_id: q.operator_id,
-        vehicle_id: q.vehicle_id,
-        before: q.cursor,
+        recording_id: q.recording_id.clone(),
+        operator_id: q.operator_id.clone(),
+        vehicle_id: q.vehicle_id.clone(),
+        before: q.cursor.clone(),
         limit: q.limit.unwrap_or(50),
     };
     let (rows, more) = ctx.store.list_assessments(&tenant, &filter).await?;
-    let items = rows.into_iter().map(view).collect::<Result<Vec<_>, _>>()?;
     let next_cursor = if more {
-        items.last().map(|a| a.id.to_string())
+        rows.last().map(|a| a.id.to_string())
     } else {
         None
     };
-    Ok(Json(Page { items, next_cursor }))
+    if super::csv::wants_csv(&headers) {
+        let lines = rows.iter().map(csv_row).collect::<Result<Vec<_>, _>>()?;
+        let mut response = super::csv::csv_response(ASSESSMENT_CSV_COLUMNS, lines);
+        if let Some(cursor) = &next_cursor
+            && let Ok(link) = HeaderValue::from_str(&format!(
+                "</api/v1/assessments?{}>; rel=\"next\"",
+                q.next_page_query(cursor)
+            ))
+        {
+            response.headers_mut().insert(header::LINK, link);
+        }
+        return Ok(response);
+    }
+    let items = rows.into_iter().map(view).collect::<Result<Vec<_>, _>>()?;
+    Ok(Json(Page { items, next_cursor }).into_response())
+}
+
+impl ListAssessmentsQuery {
+    /// This query's filters with `cursor` (the next page).
+    fn next_page_query(&self, cursor: &str) -> String {
+        let mut q = url::form_urlencoded::Serializer::new(String::new());
+        if let Some(s) = self.status {
+            q.append_pair("status", &super::csv::cell(&Some(s)));
+        }
+        if let Some(r) = &self.recording_id {
+            q.append_pair("recording_id", &r.to_string());
+        }
+        if let Some(o) = &self.operator_id {
+            q.append_pair("operator_id", o);
+        }
+        if let Some(v) = &self.vehicle_id {
+            q.append_pair("vehicle_id", v);
+        }
+        if let Some(l) = self.limit {
+            q.append_pair("limit", &l.to_string());
+        }
+        q.append_pair("cursor", cursor);
+        q.finish()
+    }
 }
 
 /// Points wanted from a series.

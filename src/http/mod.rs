@@ -5,6 +5,8 @@
 pub mod assessments;
 /// Bearer API key authentication and the request's tenant.
 pub mod auth;
+/// CSV answers (`Accept: text/csv`) of the lists.
+pub mod csv;
 /// `ApiError` and the single place errors become problem+json.
 pub mod error;
 /// Security headers (CSP, nosniff, framing, referrer) on every response.
@@ -19,6 +21,8 @@ pub mod operators;
 pub mod ops;
 /// SVG plots of an assessment (plotters).
 pub mod plots;
+/// Documents: PDF reports of an assessment and of an operator.
+pub mod reports;
 /// Recordings: upload (streamed into chunked storage), get, list, delete.
 pub mod recordings;
 /// The dashboard's files, embedded in the binary.

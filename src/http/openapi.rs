@@ -1,7 +1,7 @@
 //! The router, built from utoipa-annotated handlers so the OpenAPI document cannot drift from the code,
 //! and the document itself (`spinedose openapi`, `GET /api/openapi.json`, Swagger UI at `/docs`).
 
-use super::{ApiContext, assessments, operators, ops, plots, recordings};
+use super::{ApiContext, assessments, operators, ops, plots, recordings, reports};
 use axum::extract::DefaultBodyLimit;
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
@@ -66,6 +66,7 @@ pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
         .routes(routes!(assessments::get))
         .routes(routes!(assessments::series))
         .routes(routes!(plots::plot))
+        .routes(routes!(reports::assessment_pdf))
         .routes(routes!(operators::create, operators::list))
         .routes(routes!(operators::get, operators::patch, operators::delete))
         .routes(routes!(operators::days))

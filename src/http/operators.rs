@@ -3,6 +3,7 @@
 //! once it exists; a day is computed from the stored reports on every request, so it is never stale.
 
 use super::auth::Tenant;
+use super::csv::{cell, wants_csv};
 use super::error::{ApiError, Missing, Problem, ResultExt};
 use super::json_body::ApiJson;
 use super::{ApiContext, Page};
@@ -633,15 +634,6 @@ pub struct DaysQuery {
     pub to: Option<String>,
 }
 
-/// A JSON value's text as a CSV cell (enums serialise as strings).
-fn cell<T: Serialize>(v: &Option<T>) -> String {
-    match v.as_ref().map(serde_json::to_value) {
-        Some(Ok(serde_json::Value::String(s))) => s,
-        Some(Ok(serde_json::Value::Null)) | None | Some(Err(_)) => String::new(),
-        Some(Ok(other)) => other.to_string(),
-    }
-}
-
 fn days_csv(days: &[(NaiveDate, DayView)]) -> String {
     let mut out = String::from(
         "date,activities,duration_h,a8_ms2,a8_axis,vdv_ms175,vdv_axis,hse_points,s_ed_mpa,eu_a8,eu_vdv\n",
@@ -695,11 +687,7 @@ pub async fn days(
     let to = parse_date("to", q.to.as_deref())?;
     let operator = load(&ctx, &tenant, &id).await?;
     let days = days_of(&ctx, &tenant, &operator, from, to).await?;
-    let wants_csv = headers
-        .get(header::ACCEPT)
-        .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.to_ascii_lowercase().contains("text/csv"));
-    if wants_csv {
+    if wants_csv(&headers) {
         return Ok((
             [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
             days_csv(&days),

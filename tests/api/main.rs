@@ -2,6 +2,7 @@
 //! `SPINEDOSE_TEST_BACKEND=postgres`, a real PostgreSQL database), real HTTP.
 
 mod assessments;
+mod assessments_csv;
 mod auth;
 mod curl_flow;
 mod errors;
@@ -9,8 +10,11 @@ mod flow;
 mod helpers;
 mod openapi;
 mod operators;
+#[path = "../support/pdf.rs"]
+mod pdf;
 #[path = "../support/pg.rs"]
 mod pg;
 mod recordings;
+mod reports;
 #[path = "../support/wav.rs"]
 mod wav;
