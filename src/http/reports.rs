@@ -28,7 +28,7 @@ impl PaperQuery {
     pub(crate) fn paper(&self) -> Result<Paper, ApiError> {
         self.paper
             .as_deref()
-            .map_or(Ok(Paper::default()), str::parse)
+            .map_or(Ok(Paper::default()), |s| s.parse::<Paper>())
             .map_err(|e: pdf::UnknownPaper| ApiError::InvalidQuery {
                 field: "paper".into(),
                 detail: format!("paper: {e}"),

@@ -197,10 +197,6 @@ impl Flow {
         }
     }
 
-    pub fn left(&self) -> f32 {
-        self.margin_x
-    }
-
     pub fn content_width(&self) -> f32 {
         self.width - 2.0 * self.margin_x
     }
