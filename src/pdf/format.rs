@@ -102,7 +102,8 @@ pub fn int(value: f64) -> String {
         }
         grouped.push(c);
     }
-    if rounded < 0.0 {
+    // Math.round keeps the sign of a negative number that rounds to zero, and en-GB prints it: "-0".
+    if rounded < 0.0 || (rounded == 0.0 && value.is_sign_negative()) {
         format!("-{grouped}")
     } else {
         grouped
@@ -174,5 +175,6 @@ mod tests {
         assert_eq!(int(999.0), "999");
         assert_eq!(int(1000.0), "1,000");
         assert_eq!(int(2.5), "3");
+        assert_eq!(int(-0.0456), "-0");
     }
 }
