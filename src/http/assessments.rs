@@ -214,7 +214,7 @@ p_injury_2018,l5s1_force_max_n,irf_max_percent";
 /// One CSV row of the assessment list: the headline figures of a done assessment, empty cells otherwise
 /// (and for sections that are null for the recording).
 fn csv_row(row: &AssessmentRow) -> Result<Vec<String>, ApiError> {
-    use super::csv::cell;
+    use super::csv_body::cell;
     let report: Option<Report> = row
         .report
         .as_deref()
@@ -292,9 +292,13 @@ pub async fn list(
     } else {
         None
     };
-    if super::csv::wants_csv(&headers) {
-        let lines = rows.iter().map(csv_row).collect::<Result<Vec<_>, _>>()?;
-        let mut response = super::csv::csv_response(ASSESSMENT_CSV_COLUMNS, lines);
+    if super::csv_body::wants_csv(&headers) {
+        let mut body = format!("{ASSESSMENT_CSV_COLUMNS}\n");
+        for row in &rows {
+            body.push_str(&csv_row(row)?.join(","));
+            body.push('\n');
+        }
+        let mut response = super::csv_body::csv_response(body);
         if let Some(cursor) = &next_cursor
             && let Ok(link) = HeaderValue::from_str(&format!(
                 "</api/v1/assessments?{}>; rel=\"next\"",
@@ -314,7 +318,7 @@ impl ListAssessmentsQuery {
     fn next_page_query(&self, cursor: &str) -> String {
         let mut q = url::form_urlencoded::Serializer::new(String::new());
         if let Some(s) = self.status {
-            q.append_pair("status", &super::csv::cell(&Some(s)));
+            q.append_pair("status", &super::csv_body::cell(&Some(s)));
         }
         if let Some(r) = &self.recording_id {
             q.append_pair("recording_id", &r.to_string());

@@ -332,6 +332,7 @@ fn exposure_section(flow: &mut Flow, report: &Report) {
         ("Age", format!("{} years", num(e.age_years))),
         ("Body mass", format!("{} kg", num(e.body_mass_kg))),
         ("Sex", e.sex.to_string()),
+        ("Activity", or_dash(&e.activity)),
     ]);
 }
 
