@@ -11,6 +11,9 @@ paths:
       tags:
       - assessments
       summary: List assessments, newest first.
+      description: |-
+        With `Accept: text/csv`, one row per assessment with its headline figures (the columns below), and the
+        next page's address in a `Link: <…>; rel="next"` header.
       operationId: list
       parameters:
       - name: status
@@ -52,11 +55,14 @@ paths:
           minimum: 1
       responses:
         '200':
-          description: One page of assessments
+          description: 'One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis'' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model''s maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%).'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Page_AssessmentView'
+            text/csv:
+              schema:
+                type: string
         '400':
           description: A query parameter does not parse
           content:
@@ -208,6 +214,65 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '409':
           description: Not done yet
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
+  /api/v1/assessments/{id}/report.pdf:
+    get:
+      tags:
+      - assessments
+      summary: |-
+        A done assessment as a PDF: the recording, exposure and subject, the headline figures with their
+        classes, the per-axis tables, the plots (vectors), the conventions and methods with their clauses, the
+        software version, the upload's SHA-256 and page numbers.
+      operationId: assessment_report_pdf
+      parameters:
+      - name: id
+        in: path
+        description: Assessment id
+        required: true
+        schema:
+          type: string
+      - name: paper
+        in: query
+        description: '`a4` (the default) or `letter`.'
+        required: false
+        schema:
+          type: string
+          description: The paper a report is laid out on.
+          enum:
+          - a4
+          - letter
+      responses:
+        '200':
+          description: The report (a PDF document)
+          content:
+            application/pdf:
+              schema:
+                type: string
+        '400':
+          description: '`paper` is neither a4 nor letter'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such assessment for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: Not done (queued, running or failed)
           content:
             application/problem+json:
               schema:

@@ -9,16 +9,16 @@
 use crate::pdf::{self, AssessmentDocument, Paper, RecordingInfo};
 use crate::pipeline;
 use crate::series_csv::CsvSink;
-use sha2::{Digest, Sha256};
-use spinedose_core::spine::{DecimatingSink, SeriesRow};
-use std::io::Read;
 use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
+use sha2::{Digest, Sha256};
 use spinedose_core::condition::GravityRemoval;
 use spinedose_core::ingest::{AxisMap, Format, IngestOptions, Units};
 use spinedose_core::options::{AssessmentInput, Limits, OptionsInput};
+use spinedose_core::spine::{DecimatingSink, SeriesRow};
 use spinedose_core::spine::{Integrator, MassScaling, SeatContact, SeriesSink};
 use spinedose_core::{Exposure, ExposureInput, SampleRate, Sex, SubjectInput};
+use std::io::Read;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -201,19 +201,20 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         scale_ms2_per_unit: args.scale_ms2_per_unit.clone(),
     };
     // The PDF names the input by its SHA-256: hashed while it is decoded, to its last byte.
-    let decode = |reader: &mut dyn Read| -> Result<(spinedose_core::ingest::Decoded, String), String> {
-        let mut hashing = Hashing {
-            inner: reader,
-            hasher: args.pdf.as_ref().map(|_| Sha256::new()),
+    let decode =
+        |reader: &mut dyn Read| -> Result<(spinedose_core::ingest::Decoded, String), String> {
+            let mut hashing = Hashing {
+                inner: reader,
+                hasher: args.pdf.as_ref().map(|_| Sha256::new()),
+            };
+            let decoded = pipeline::decode(&mut hashing, &ingest).map_err(|e| e.to_string())?;
+            if args.pdf.is_some() {
+                std::io::copy(&mut hashing, &mut std::io::sink())
+                    .map_err(|e| format!("cannot read: {e}"))?;
+            }
+            let sha256 = hashing.hasher.map(|h| hex::encode(h.finalize()));
+            Ok((decoded, sha256.unwrap_or_default()))
         };
-        let decoded = pipeline::decode(&mut hashing, &ingest).map_err(|e| e.to_string())?;
-        if args.pdf.is_some() {
-            std::io::copy(&mut hashing, &mut std::io::sink())
-                .map_err(|e| format!("cannot read: {e}"))?;
-        }
-        let sha256 = hashing.hasher.map(|h| hex::encode(h.finalize()));
-        Ok((decoded, sha256.unwrap_or_default()))
-    };
     let (decoded, sha256) = if name == "-" {
         decode(&mut std::io::stdin().lock())
     } else {

@@ -39,8 +39,14 @@ fn the_cli_pdf_holds_every_headline_figure_and_renders_every_page() {
     // The content hash is the file's own SHA-256 (possibly broken across lines).
     let sha = hex::encode(Sha256::digest(std::fs::read(fixture()).unwrap()));
     let squeezed: String = text.split_whitespace().collect();
-    assert!(squeezed.contains(&sha), "the file's SHA-256 {sha} is not in the PDF");
-    assert!(text.contains("seatpad_generic_1000Hz_ms2.csv"), "the file name");
+    assert!(
+        squeezed.contains(&sha),
+        "the file's SHA-256 {sha} is not in the PDF"
+    );
+    assert!(
+        text.contains("seatpad_generic_1000Hz_ms2.csv"),
+        "the file name"
+    );
     let pages = pdf::assert_pages_not_blank(&out, dir.path());
     assert!(pages.len() >= 3, "{} pages", pages.len());
     assert!(
@@ -106,7 +112,11 @@ fn figures_are_formatted_as_the_dashboard_formats_them() {
         .args(["--input-type=module", "-e", &script])
         .output()
         .expect("node runs (the dashboard's tests need it too)");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let lines: Vec<String> = String::from_utf8(out.stdout)
         .unwrap()
         .lines()

@@ -23,10 +23,10 @@ pub mod operators;
 pub mod ops;
 /// SVG plots of an assessment (plotters).
 pub mod plots;
-/// Documents: the PDF report of an assessment.
-pub mod reports;
 /// Recordings: upload (streamed into chunked storage), get, list, delete.
 pub mod recordings;
+/// Documents: the PDF report of an assessment.
+pub mod reports;
 /// The dashboard's files, embedded in the binary.
 pub mod static_files;
 /// The upload bridge: body chunks into the decoder on a blocking thread, hashed, bounded.

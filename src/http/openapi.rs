@@ -1,9 +1,7 @@
 //! The router, built from utoipa-annotated handlers so the OpenAPI document cannot drift from the code,
 //! and the document itself (`spinedose openapi`, `GET /api/openapi.json`, Swagger UI at `/docs`).
 
-use super::{
-    ApiContext, assessments, operator_plots, operators, ops, plots, recordings, reports,
-};
+use super::{ApiContext, assessments, operator_plots, operators, ops, plots, recordings, reports};
 use axum::extract::DefaultBodyLimit;
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};

@@ -20,7 +20,7 @@ use utoipa::IntoParams;
 #[into_params(parameter_in = Query)]
 pub struct PaperQuery {
     /// `a4` (the default) or `letter`.
-    #[param(value_type = Option<Paper>)]
+    #[param(value_type = Option<Paper>, inline)]
     pub paper: Option<String>,
 }
 
@@ -57,7 +57,7 @@ pub(crate) fn pdf_response(bytes: Vec<u8>, filename: &str) -> Response {
     get, path = "/api/v1/assessments/{id}/report.pdf", tag = "assessments", operation_id = "assessment_report_pdf",
     params(("id" = String, Path, description = "Assessment id"), PaperQuery),
     responses(
-        (status = 200, description = "The report", body = Vec<u8>, content_type = "application/pdf"),
+        (status = 200, description = "The report (a PDF document)", body = String, content_type = "application/pdf"),
         (status = 400, description = "`paper` is neither a4 nor letter", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such assessment for this tenant", body = Problem, content_type = "application/problem+json"),

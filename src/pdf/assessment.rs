@@ -90,7 +90,9 @@ fn tone_color(tone: Tone) -> Rgb {
 }
 
 fn or_dash(v: &Option<String>) -> String {
-    v.clone().filter(|s| !s.is_empty()).unwrap_or_else(|| "—".into())
+    v.clone()
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "—".into())
 }
 
 /// `value unit`, or "—".
@@ -124,7 +126,9 @@ pub fn headline(report: &Report) -> Vec<Headline> {
         "eu" | "" => "EU 2002/44/EC".to_owned(),
         other => format!("{other} limits"),
     };
-    let sex = iso18.map(|s| format!("reference {}", s.sex)).unwrap_or_default();
+    let sex = iso18
+        .map(|s| format!("reference {}", s.sex))
+        .unwrap_or_default();
     vec![
         Headline {
             title: "Daily compressive dose S_ed",
@@ -445,12 +449,16 @@ fn iso2631_1_section(flow: &mut Flow, report: &Report) {
             row("MTVV (m/s²)", &|e| opt_num(e.mtvv_ms2)),
             row("VDV (m/s¹·⁷⁵, without k)", &|e| num(e.vdv_ms175)),
             row("A(8) (m/s², with k)", &|e| num(e.a8_ms2)),
-            row("Daily VDV (m/s¹·⁷⁵, with k)", &|e| num(e.vdv_daily_ms175)),
+            row("Daily VDV (m/s¹·⁷⁵, with k)", &|e| {
+                num(e.vdv_daily_ms175)
+            }),
             row("HSE exposure points", &|e| num(e.hse_points)),
             row("Time to the action value (h)", &|e| {
                 opt_num(e.time_to_action_h)
             }),
-            row("Time to the limit value (h)", &|e| opt_num(e.time_to_limit_h)),
+            row("Time to the limit value (h)", &|e| {
+                opt_num(e.time_to_limit_h)
+            }),
         ],
     );
     let t = &iso1.thresholds;

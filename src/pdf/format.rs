@@ -85,7 +85,10 @@ fn round_significant(abs: f64, digits: usize) -> (String, i32) {
             }
         }
     }
-    (kept.iter().map(|d| char::from(b'0' + d)).collect(), exponent)
+    (
+        kept.iter().map(|d| char::from(b'0' + d)).collect(),
+        exponent,
+    )
 }
 
 /// Whole numbers with thousands separators (`format.js`'s `int`: `Math.round`, en-GB grouping).

@@ -327,7 +327,11 @@ impl Flow {
 
     /// A table with a shaded header row (repeated on each page it spans) and ruled rows.
     pub fn table(&mut self, columns: &[Column], rows: Vec<Vec<Cell>>) {
-        let total: f32 = columns.iter().map(|c| c.share).sum::<f32>().max(f32::EPSILON);
+        let total: f32 = columns
+            .iter()
+            .map(|c| c.share)
+            .sum::<f32>()
+            .max(f32::EPSILON);
         let widths: Vec<f32> = columns
             .iter()
             .map(|c| c.share / total * self.content_width())
@@ -435,8 +439,7 @@ impl Flow {
         let (x1, x2) = (self.margin_x, right_edge);
         for (i, page) in self.pages.iter_mut().enumerate() {
             let number = format!("Page {} of {n}", i + 1);
-            let x_number =
-                right_edge - text_width(&number, Style::SMALL.size, Style::SMALL.bold);
+            let x_number = right_edge - text_width(&number, Style::SMALL.size, Style::SMALL.bold);
             page.push(Op::Line {
                 x1,
                 y1: baseline - 11.0,

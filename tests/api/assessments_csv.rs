@@ -64,7 +64,9 @@ async fn the_csv_list_has_the_json_figures_row_by_row() {
     let mut ids = Vec::new();
     for hours in [8, 2] {
         let r = app
-            .assess(serde_json::json!({"recording_id": rec, "exposure": {"daily_exposure_h": hours}}))
+            .assess(
+                serde_json::json!({"recording_id": rec, "exposure": {"daily_exposure_h": hours}}),
+            )
             .await;
         let id = r.json::<serde_json::Value>().await.unwrap()["id"]
             .as_str()
@@ -85,7 +87,9 @@ async fn the_csv_list_has_the_json_figures_row_by_row() {
             let want = item.pointer(pointer).unwrap_or_else(|| panic!("{pointer}"));
             match want {
                 serde_json::Value::Number(n) => {
-                    let got: f64 = value.parse().unwrap_or_else(|_| panic!("{column}: {value}"));
+                    let got: f64 = value
+                        .parse()
+                        .unwrap_or_else(|_| panic!("{column}: {value}"));
                     // The same f64: the CSV prints the JSON's shortest round-trip digits.
                     assert_eq!(got, n.as_f64().unwrap(), "{column}");
                 }

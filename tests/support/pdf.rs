@@ -12,7 +12,9 @@ fn run(program: &str, args: &[&str]) -> String {
     let out = Command::new(program)
         .args(args)
         .output()
-        .unwrap_or_else(|e| panic!("{program} runs (scripts/install-test-deps.sh installs poppler-utils): {e}"));
+        .unwrap_or_else(|e| {
+            panic!("{program} runs (scripts/install-test-deps.sh installs poppler-utils): {e}")
+        });
     assert!(
         out.status.success(),
         "{program} {args:?}: {}",
@@ -98,7 +100,13 @@ pub fn assert_pages_not_blank(pdf: &Path, dir: &Path) -> Vec<std::path::PathBuf>
     let prefix = dir.join("page");
     run(
         "pdftoppm",
-        &["-r", "40", "-png", pdf.to_str().unwrap(), prefix.to_str().unwrap()],
+        &[
+            "-r",
+            "40",
+            "-png",
+            pdf.to_str().unwrap(),
+            prefix.to_str().unwrap(),
+        ],
     );
     let mut pages: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
@@ -113,9 +121,8 @@ pub fn assert_pages_not_blank(pdf: &Path, dir: &Path) -> Vec<std::path::PathBuf>
     let count: usize = info(pdf, "Pages").parse().unwrap();
     assert_eq!(pages.len(), count, "one image per page");
     for page in &pages {
-        let decoder = png::Decoder::new(std::io::BufReader::new(
-            std::fs::File::open(page).unwrap(),
-        ));
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(page).unwrap()));
         let mut reader = decoder.read_info().expect("a PNG");
         let mut buf = vec![0; reader.output_buffer_size().expect("a size")];
         let frame = reader.next_frame(&mut buf).expect("a frame");
