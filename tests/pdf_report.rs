@@ -100,7 +100,7 @@ fn figures_are_formatted_as_the_dashboard_formats_them() {
         0.3535,
         -2_500_000.0,
         45.0,
-        7161.458_33,
+        7_161.458_33,
     ];
     let module = Path::new(env!("CARGO_MANIFEST_DIR")).join("static/format.js");
     let script = format!(

@@ -28,7 +28,7 @@ pub fn num_digits(value: f64, digits: usize) -> String {
     let sign = if value < 0.0 { "-" } else { "" };
     let abs = value.abs();
     let (mantissa, exponent) = round_significant(abs, digits);
-    if abs >= 1e6 || abs < 1e-4 {
+    if !(1e-4..1e6).contains(&abs) {
         // toExponential(digits - 1): d.dd e±x, trailing zeros kept.
         let (first, rest) = mantissa.split_at(1);
         let point = if rest.is_empty() { "" } else { "." };
