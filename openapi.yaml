@@ -227,7 +227,7 @@ paths:
       summary: |-
         A done assessment as a PDF: the recording, exposure and subject, the headline figures with their
         classes, the per-axis tables, the plots (vectors), the conventions and methods with their clauses, the
-        software version, the upload's SHA-256 and page numbers.
+        software version, the input's content hash where one is stored, and page numbers.
       operationId: assessment_report_pdf
       parameters:
       - name: id

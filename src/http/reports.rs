@@ -52,7 +52,7 @@ pub(crate) fn pdf_response(bytes: Vec<u8>, filename: &str) -> Response {
 
 /// A done assessment as a PDF: the recording, exposure and subject, the headline figures with their
 /// classes, the per-axis tables, the plots (vectors), the conventions and methods with their clauses, the
-/// software version, the upload's SHA-256 and page numbers.
+/// software version, the input's content hash where one is stored, and page numbers.
 #[utoipa::path(
     get, path = "/api/v1/assessments/{id}/report.pdf", tag = "assessments", operation_id = "assessment_report_pdf",
     params(("id" = String, Path, description = "Assessment id"), PaperQuery),
