@@ -31,6 +31,8 @@ pub mod query;
 pub mod raw_errors;
 /// Recordings: upload (streamed into chunked storage), get, list, delete.
 pub mod recordings;
+/// Documents: the PDF report of an assessment.
+pub mod reports;
 /// Target length, header size and body idle timeout of every request.
 pub mod request_limits;
 /// The accept loop: hyper with a header-read timeout and graceful shutdown.

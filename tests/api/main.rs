@@ -2,6 +2,7 @@
 //! `SPINEDOSE_TEST_BACKEND=postgres`, a real PostgreSQL database), real HTTP.
 
 mod assessments;
+mod assessments_csv;
 mod audit;
 mod auth;
 mod curl_flow;
@@ -11,9 +12,12 @@ mod helpers;
 mod limits;
 mod openapi;
 mod operators;
+#[path = "../support/pdf.rs"]
+mod pdf;
 #[path = "../support/pg.rs"]
 mod pg;
 mod recordings;
+mod reports;
 mod stall;
 #[path = "../support/wav.rs"]
 mod wav;
