@@ -1402,6 +1402,7 @@ components:
       - operator_deleted
       - operator_erased
       - days_exported
+      - report_exported
     AuditEvent:
       type: object
       description: One audit event.

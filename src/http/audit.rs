@@ -84,6 +84,7 @@ fn audited(method: &Method, route: &str, query: Option<&str>) -> Option<AuditAct
             AuditAction::OperatorDeleted
         }),
         (&Method::GET, "/api/v1/operators/{id}/days") => Some(AuditAction::DaysExported),
+        (&Method::GET, "/api/v1/assessments/{id}/report.pdf") => Some(AuditAction::ReportExported),
         _ => None,
     }
 }
@@ -104,6 +105,7 @@ pub async fn audit_trail(State(ctx): State<ApiContext>, request: Request, next: 
         .uri()
         .path()
         .trim_end_matches("/days")
+        .trim_end_matches("/report.pdf")
         .rsplit('/')
         .next()
         .unwrap_or("")
@@ -173,6 +175,10 @@ mod tests {
         assert_eq!(
             audited(&Method::GET, d, None),
             Some(AuditAction::DaysExported)
+        );
+        assert_eq!(
+            audited(&Method::GET, "/api/v1/assessments/{id}/report.pdf", None),
+            Some(AuditAction::ReportExported)
         );
         assert_eq!(audited(&Method::GET, r, None), None);
     }

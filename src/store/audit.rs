@@ -29,10 +29,12 @@ pub enum AuditAction {
     OperatorErased,
     /// An operator's days were exported as CSV.
     DaysExported,
+    /// An assessment's PDF report was downloaded.
+    ReportExported,
 }
 
 impl AuditAction {
-    const ALL: [Self; 7] = [
+    const ALL: [Self; 8] = [
         Self::KeyCreated,
         Self::KeyRevoked,
         Self::RecordingDeleted,
@@ -40,6 +42,7 @@ impl AuditAction {
         Self::OperatorDeleted,
         Self::OperatorErased,
         Self::DaysExported,
+        Self::ReportExported,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -51,6 +54,7 @@ impl AuditAction {
             Self::OperatorDeleted => "operator_deleted",
             Self::OperatorErased => "operator_erased",
             Self::DaysExported => "days_exported",
+            Self::ReportExported => "report_exported",
         }
     }
 }

@@ -72,6 +72,20 @@ async fn the_assessment_pdf_holds_every_headline_figure_and_renders_every_page()
         .await
         .unwrap();
     assert_eq!(problem(r, 404).await["code"], "unknown_assessment");
+
+    // Each PDF handed out is in the audit trail (three papers above); the refused ones are not.
+    let audit = app.get_json("/api/v1/audit").await;
+    let exports: Vec<&serde_json::Value> = audit["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["action"] == "report_exported")
+        .collect();
+    assert_eq!(exports.len(), 3, "{audit}");
+    assert!(
+        exports.iter().all(|e| e["target_id"] == id.as_str()),
+        "{audit}"
+    );
     app.stop().await;
 }
 
