@@ -426,7 +426,7 @@ paths:
       parameters:
       - name: cursor
         in: query
-        description: The previous page's `next_cursor` (opaque; only valid with the same `sort`).
+        description: The previous page's `next_cursor` (opaque; only valid with the same `sort`; empty is the first page).
         required: false
         schema:
           type: string
@@ -1202,6 +1202,12 @@ paths:
       responses:
         '204':
           description: Deleted (erased with `erase=true`)
+        '400':
+          description: '`cascade` or `erase` is not `true` or `false`'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '401':
           description: Missing or invalid API key
           content:

@@ -5,12 +5,13 @@
 
 use super::auth::Tenant;
 use super::error::{ApiError, Missing, Problem};
+use super::query::{ApiQuery, page_limit};
 use super::{ApiContext, Page};
 use crate::ids::AuditId;
 use crate::store::audit::{AuditAction, AuditEvent};
 use crate::store::erasure::Erased;
 use axum::Json;
-use axum::extract::{MatchedPath, Query, Request, State};
+use axum::extract::{MatchedPath, Request, State};
 use axum::http::{Method, StatusCode, header};
 use axum::middleware::Next;
 use axum::response::Response;
@@ -25,6 +26,7 @@ pub struct ListAuditQuery {
     pub cursor: Option<AuditId>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]
+    #[serde(default, deserialize_with = "page_limit")]
     pub limit: Option<u32>,
 }
 
@@ -42,7 +44,7 @@ pub struct ListAuditQuery {
 pub async fn list_audit(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
-    Query(q): Query<ListAuditQuery>,
+    ApiQuery(q): ApiQuery<ListAuditQuery>,
 ) -> Result<Json<Page<AuditEvent>>, ApiError> {
     let (items, more) = ctx
         .store

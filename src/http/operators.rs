@@ -439,7 +439,7 @@ pub enum OperatorSort {
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct ListOperatorsQuery {
-    /// The previous page's `next_cursor` (opaque; only valid with the same `sort`).
+    /// The previous page's `next_cursor` (opaque; only valid with the same `sort`; empty is the first page).
     pub cursor: Option<String>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]
@@ -488,6 +488,7 @@ pub async fn list(
     let before = q
         .cursor
         .as_deref()
+        .filter(|c| !c.is_empty())
         .map(|c| {
             c.parse::<OperatorId>()
                 .map_err(|_| bad_cursor("not an operator id"))
@@ -517,6 +518,7 @@ async fn by_risk_page(
     today: NaiveDate,
 ) -> Result<Page<OperatorView>, ApiError> {
     let offset = cursor
+        .filter(|c| !c.is_empty())
         .map(|c| {
             c.parse::<usize>()
                 .map_err(|_| bad_cursor("not a risk-order offset"))

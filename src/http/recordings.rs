@@ -586,6 +586,7 @@ pub struct DeleteRecordingQuery {
     params(("id" = String, Path, description = "Recording id"), DeleteRecordingQuery),
     responses(
         (status = 204, description = "Deleted (erased with `erase=true`)"),
+        (status = 400, description = "`cascade` or `erase` is not `true` or `false`", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "Assessments refer to the recording (`recording_in_use`), or with `cascade` one is queued or running (`recording_busy`)", body = Problem, content_type = "application/problem+json"),
