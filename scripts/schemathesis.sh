@@ -38,6 +38,8 @@ key=$(cat "$work/data/initial-api-key")
 
 started=$(date +%s)
 status=0
+# One worker: with two, schemathesis 4.32.5 itself crashed now and then (a KeyError in its coverage
+# phase's shared cache), which is its race, not a finding about this API.
 "$venv/bin/schemathesis" --no-color --config-file scripts/schemathesis.toml run openapi.yaml \
   --url "$url" \
   --header "Authorization: Bearer $key" \
@@ -45,7 +47,7 @@ status=0
   --max-examples "${SCHEMATHESIS_MAX_EXAMPLES:-30}" \
   --max-time "${SCHEMATHESIS_MAX_TIME_S:-150}" \
   --seed 18 \
-  --workers 2 \
+  --workers 1 \
   --request-timeout 20 \
   --generation-database none \
   --report junit --report-dir "$work/report" || status=$?
