@@ -823,6 +823,79 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
+  /api/v1/operators/{id}/report.pdf:
+    get:
+      tags:
+      - operators
+      summary: |-
+        An operator as a PDF: the profile, the period's days with their activities, the daily A(8) and VDV
+        against the Directive's action and limit values (table and plot), and the working-life R year by year
+        (table and plot), or why there is none (no `birth_year`, no day with S_ed).
+      operationId: operator_report_pdf
+      parameters:
+      - name: id
+        in: path
+        description: Operator id
+        required: true
+        schema:
+          type: string
+      - name: from
+        in: query
+        description: First day, YYYY-MM-DD (inclusive; open when absent).
+        required: false
+        schema:
+          type: string
+          format: date
+      - name: to
+        in: query
+        description: Last day, YYYY-MM-DD (inclusive; open when absent).
+        required: false
+        schema:
+          type: string
+          format: date
+      - name: paper
+        in: query
+        description: '`a4` (the default) or `letter`.'
+        required: false
+        schema:
+          type: string
+          description: The paper a report is laid out on.
+          enum:
+          - a4
+          - letter
+      responses:
+        '200':
+          description: The report (a PDF document)
+          content:
+            application/pdf:
+              schema:
+                type: string
+        '400':
+          description: A date does not parse, or `paper` is neither a4 nor letter
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such operator for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: A day's activities add up to more than 24 h (`detail` names the date)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /api/v1/operators/{id}/working-life:
     get:
       tags:
@@ -972,6 +1045,15 @@ paths:
         description: |-
           WAV calibration in m/s² per sample unit: one value, or one per channel comma-separated
           (`0.001,0.001,0.002`). Required for integer PCM WAV; float WAV is in `units` without it.
+        required: false
+        schema:
+          type: string
+      - name: channels
+        in: query
+        description: |-
+          What each WAV channel holds, in the file's order, comma-separated: `x`, `y`, `z` (or `seat_x`,
+          `seat_y`, `seat_z`) each once, `floor_x` … `head_z`, or `-` for an unused channel (`z,x,y`,
+          `-,x,y,z`). Without it channels 1–3 are x, y, z.
         required: false
         schema:
           type: string
@@ -1409,6 +1491,7 @@ components:
       - operator_erased
       - days_exported
       - report_exported
+      - operator_report_exported
     AuditEvent:
       type: object
       description: One audit event.
@@ -2786,6 +2869,14 @@ components:
               - warnings
               - source
               properties:
+                content_sha256:
+                  type:
+                  - string
+                  - 'null'
+                  description: |-
+                    SHA-256 (hex) of the uploaded file's bytes (the `file` part of a multipart upload), so whoever holds
+                    the file can check that this recording is that file; `null` for recordings stored before it was kept.
+                  pattern: ^[0-9a-f]{64}$
                 created_at:
                   $ref: '#/components/schemas/Timestamp'
                 detected_gravity_ms2:
@@ -2941,6 +3032,7 @@ components:
       - unknown_format
       - invalid_wav
       - invalid_scale
+      - invalid_channels
       - invalid_stored_request
       - computation_panicked
       - attempts_exhausted
@@ -2981,6 +3073,14 @@ components:
         - warnings
         - source
         properties:
+          content_sha256:
+            type:
+            - string
+            - 'null'
+            description: |-
+              SHA-256 (hex) of the uploaded file's bytes (the `file` part of a multipart upload), so whoever holds
+              the file can check that this recording is that file; `null` for recordings stored before it was kept.
+            pattern: ^[0-9a-f]{64}$
           created_at:
             $ref: '#/components/schemas/Timestamp'
           detected_gravity_ms2:

@@ -13,7 +13,7 @@ use clap::Args;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use sha2::{Digest, Sha256};
 use spinedose_core::condition::GravityRemoval;
-use spinedose_core::ingest::{AxisMap, Format, IngestOptions, Units};
+use spinedose_core::ingest::{AxisMap, Format, IngestOptions, Units, WavChannels};
 use spinedose_core::options::{AssessmentInput, Limits, OptionsInput};
 use spinedose_core::spine::{DecimatingSink, SeriesRow};
 use spinedose_core::spine::{Integrator, MassScaling, SeatContact, SeriesSink};
@@ -53,6 +53,10 @@ pub struct AnalyzeArgs {
     /// Required for integer PCM WAV; float WAV is in --units (m/s² by default) without it.
     #[arg(long, value_name = "S[,S...]", value_delimiter = ',')]
     pub scale_ms2_per_unit: Vec<f64>,
+    /// What each WAV channel holds, in the file's order: x, y, z (or seat_x, seat_y, seat_z) each once,
+    /// floor_x … head_z, or - for an unused channel (`z,x,y`, `-,x,y,z`). Default: channels 1–3 are x, y, z.
+    #[arg(long, value_name = "NAME[,NAME...]")]
+    pub channels: Option<WavChannels>,
     /// Map source axes to ISO basicentric axes (x fore-aft, y lateral, z up), with sign flips.
     #[arg(long, value_name = "MAP", default_value = "x=x,y=y,z=z")]
     pub axes: AxisMap,
@@ -199,6 +203,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         axis_map: args.axes,
         resample_irregular: args.resample_irregular,
         scale_ms2_per_unit: args.scale_ms2_per_unit.clone(),
+        wav_channels: args.channels.clone(),
     };
     // The PDF names the input by its SHA-256: hashed while it is decoded, to its last byte.
     let decode =

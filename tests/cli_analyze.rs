@@ -364,4 +364,26 @@ fn a_pcm_wav_is_analysed_with_its_header_rate_and_scale() {
             .status
             .success()
     );
+
+    // The same samples with the channels stored z, x, y: `--channels` reads the same report.
+    let turned: Vec<[i16; 3]> = frames.iter().map(|f| [f[2], f[0], f[1]]).collect();
+    let path = dir.path().join("zxy.wav");
+    std::fs::write(&path, pcm16_wav(rate, &turned)).unwrap();
+    let q = path.to_str().unwrap();
+    let same = report(&analyze(&[
+        q,
+        "--scale-ms2-per-unit",
+        "0.001",
+        "--channels",
+        "z,x,y",
+    ]));
+    assert_eq!(same, r);
+    // Read as stored (x, y, z = channels 1–3) the axes differ: the option is what made them equal.
+    let plain = report(&analyze(&[q, "--scale-ms2-per-unit", "0.001"]));
+    assert_ne!(plain["iso2631_1"], r["iso2631_1"]);
+    // A list that does not parse is a usage error naming the option.
+    let out = analyze(&[q, "--scale-ms2-per-unit", "0.001", "--channels", "z,x"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--channels") && err.contains("y"), "{err}");
 }

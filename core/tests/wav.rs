@@ -310,6 +310,52 @@ fn extra_channels_are_ignored_with_a_warning_and_the_axis_map_applies() {
     assert_eq!(mapped.recording.axes().y[3], 3.0);
 }
 
+/// `wav_channels` for a list that parses.
+fn channels(list: &str, scale: &[f64]) -> IngestOptions {
+    IngestOptions {
+        wav_channels: Some(list.parse().unwrap()),
+        ..wav_options(scale)
+    }
+}
+
+#[test]
+fn a_channel_list_reads_x_y_z_from_any_channels_of_the_file() {
+    // The known signal written as a 5-channel logger would: tachometer, z, x, (floor z), y.
+    let rows = signal();
+    let frames: Vec<Vec<f32>> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| vec![1000.0 + i as f32, r[2], r[0], -r[2], r[1]])
+        .collect();
+    let bytes = hound_wav(32, hound::SampleFormat::Float, &frames);
+    let d = decode(bytes.as_slice(), &channels("-,z,x,floor_z,y", &[])).unwrap();
+    // Exactly the CSV of the same samples: nothing of the other channels leaks in.
+    assert_eq!(max_abs_diff(&d, &csv_of(&rows)), 0.0);
+    assert_eq!(d.source.columns, ["ch3", "ch5", "ch2"]);
+    let w = d
+        .source
+        .warnings
+        .iter()
+        .find(|w| w.code == "wav_channels_ignored")
+        .expect("a warning");
+    assert!(w.message.contains("ch1, ch4 (floor_z)"), "{}", w.message);
+
+    // Per-channel scales follow the file's channels, not x, y, z.
+    let pcm: Vec<Vec<i16>> = (0..10).map(|i| vec![i, 2 * i, -3 * i]).collect();
+    let bytes = hound_wav(16, hound::SampleFormat::Int, &pcm);
+    let d = decode(bytes.as_slice(), &channels("z,x,y", &[0.5, 0.25, 2.0])).unwrap();
+    let a = d.recording.axes();
+    assert_eq!(a.z[4], 2.0); // channel 1: 4 × 0.5
+    assert_eq!(a.x[4], 2.0); // channel 2: 8 × 0.25
+    assert_eq!(a.y[4], -24.0); // channel 3: −12 × 2
+
+    // A list that does not fit the file names the field and what the file has.
+    let e = decode(bytes.as_slice(), &channels("x,y,z,-", &[0.5])).unwrap_err();
+    assert_eq!(e.kind, IngestErrorKind::InvalidChannels);
+    assert_eq!(e.field.as_deref(), Some("channels"));
+    assert!(e.message.contains("the WAV file has 3"), "{e}");
+}
+
 #[test]
 fn fewer_than_three_channels_is_refused() {
     let frames: Vec<Vec<f32>> = (0..10).map(|i| vec![i as f32, 0.0]).collect();

@@ -87,6 +87,9 @@ fn audited(method: &Method, route: &str, query: Option<&str>) -> Option<AuditAct
         }),
         (&Method::GET, "/api/v1/operators/{id}/days") => Some(AuditAction::DaysExported),
         (&Method::GET, "/api/v1/assessments/{id}/report.pdf") => Some(AuditAction::ReportExported),
+        (&Method::GET, "/api/v1/operators/{id}/report.pdf") => {
+            Some(AuditAction::OperatorReportExported)
+        }
         _ => None,
     }
 }
@@ -181,6 +184,10 @@ mod tests {
         assert_eq!(
             audited(&Method::GET, "/api/v1/assessments/{id}/report.pdf", None),
             Some(AuditAction::ReportExported)
+        );
+        assert_eq!(
+            audited(&Method::GET, "/api/v1/operators/{id}/report.pdf", None),
+            Some(AuditAction::OperatorReportExported)
         );
         assert_eq!(audited(&Method::GET, r, None), None);
     }

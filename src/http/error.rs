@@ -118,6 +118,8 @@ pub enum ProblemCode {
     InvalidWav,
     /// Integer PCM WAV without `scale_ms2_per_unit`, or a scale list that does not fit its channels.
     InvalidScale,
+    /// A WAV channel list (`channels`) that does not fit the file's channels.
+    InvalidChannels,
     // A failed assessment
     /// The stored request no longer parses or validates.
     InvalidStoredRequest,
@@ -168,7 +170,7 @@ impl ProblemCode {
             | DuplicateTimestamp | NonMonotonicTime | TimestampGap | TimestampJitter
             | SampleRateRequired | SampleRateMismatch | InvalidSampleRate | MissingColumns
             | UnknownUnits | InvalidJson | PartialSample | LineTooLong | UnknownFormat
-            | InvalidWav | InvalidScale => "invalid-recording",
+            | InvalidWav | InvalidScale | InvalidChannels => "invalid-recording",
             InvalidStoredRequest | CorruptSamples => "assessment-failed",
             NotReady => "not-ready",
             InsufficientStorage => "insufficient-storage",
@@ -202,6 +204,7 @@ impl From<IngestErrorKind> for ProblemCode {
             IngestErrorKind::UnknownFormat => Self::UnknownFormat,
             IngestErrorKind::InvalidWav => Self::InvalidWav,
             IngestErrorKind::InvalidScale => Self::InvalidScale,
+            IngestErrorKind::InvalidChannels => Self::InvalidChannels,
         }
     }
 }

@@ -75,6 +75,7 @@ pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
         .routes(routes!(operators::days))
         .routes(routes!(operators::get_working_life))
         .routes(routes!(operator_plots::operator_plot))
+        .routes(routes!(reports::operator_pdf))
         .routes(routes!(audit::list_audit))
         .routes(routes!(ops::healthz))
         .routes(routes!(ops::readyz))

@@ -20,7 +20,7 @@ use axum::response::{IntoResponse, Response};
 use futures_util::StreamExt;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
-use spinedose_core::ingest::{AxisMap, Format, IngestOptions, SourceInfo, Units};
+use spinedose_core::ingest::{AxisMap, Format, IngestOptions, SourceInfo, Units, WavChannels};
 use spinedose_core::{SampleRate, Warning, Xyz};
 use std::str::FromStr;
 use utoipa::{IntoParams, ToSchema};
@@ -43,6 +43,10 @@ pub struct UploadQuery {
     /// WAV calibration in m/s² per sample unit: one value, or one per channel comma-separated
     /// (`0.001,0.001,0.002`). Required for integer PCM WAV; float WAV is in `units` without it.
     pub scale_ms2_per_unit: Option<String>,
+    /// What each WAV channel holds, in the file's order, comma-separated: `x`, `y`, `z` (or `seat_x`,
+    /// `seat_y`, `seat_z`) each once, `floor_x` … `head_z`, or `-` for an unused channel (`z,x,y`,
+    /// `-,x,y,z`). Without it channels 1–3 are x, y, z.
+    pub channels: Option<String>,
     /// Resample a recording with irregular timestamps instead of refusing it.
     #[serde(default)]
     pub resample_irregular: bool,
@@ -98,6 +102,7 @@ impl UploadQuery {
             resample_irregular: self.resample_irregular,
             size_hint_bytes,
             scale_ms2_per_unit: self.scales()?,
+            wav_channels: query_value::<WavChannels>("channels", self.channels.as_deref())?,
         })
     }
 
@@ -155,6 +160,10 @@ pub struct RecordingSummary {
     pub warnings: Vec<Warning>,
     /// What the decoder learnt about the source (time column, start time, columns, …).
     pub source: SourceInfo,
+    /// SHA-256 (hex) of the uploaded file's bytes (the `file` part of a multipart upload), so whoever holds
+    /// the file can check that this recording is that file; `null` for recordings stored before it was kept.
+    #[schema(pattern = "^[0-9a-f]{64}$")]
+    pub content_sha256: Option<String>,
 }
 
 impl From<RecordingMeta> for RecordingSummary {
@@ -172,6 +181,7 @@ impl From<RecordingMeta> for RecordingSummary {
             detected_gravity_ms2: m.mean_ms2,
             warnings: m.source.warnings.clone(),
             source: m.source,
+            content_sha256: m.content_sha256,
         }
     }
 }
@@ -448,7 +458,8 @@ async fn receive(
         options.file_name.clone(),
         &decoded.recording,
         decoded.source,
-    );
+    )
+    .with_content_sha256(body_sha);
     match ctx
         .store
         .insert_recording(tenant, &meta, &decoded.recording, idempotency.as_ref())

@@ -1,12 +1,16 @@
 //! Documents: `GET /api/v1/assessments/{id}/report.pdf`, the assessment as a PDF (`crate::pdf`) with the
-//! same plots the API serves.
+//! same plots the API serves, and `GET /api/v1/operators/{id}/report.pdf`, an operator's days and working
+//! life.
 
 use super::ApiContext;
 use super::auth::Tenant;
 use super::error::{ApiError, Missing, Problem, ResultExt};
+use super::operators::{DaysQuery, load_operator, parse_range};
+use super::query::ApiQuery;
+use crate::days::{DaysError, operator_days, working_life_of};
 use crate::ids::AssessmentId;
 use crate::jobs::Status;
-use crate::pdf::{self, AssessmentDocument, Paper, RecordingInfo};
+use crate::pdf::{self, AssessmentDocument, OperatorDocument, Paper, RecordingInfo};
 use crate::plots::{self, PlotSource};
 use axum::extract::{Path, Query, State};
 use axum::http::{HeaderValue, header};
@@ -107,7 +111,7 @@ pub async fn assessment_pdf(
             format: m.source.format.to_string(),
             units: m.source.units.to_string(),
             channels: m.source.columns,
-            content_sha256: None,
+            content_sha256: m.content_sha256,
             hash_of: "the uploaded file".into(),
         },
         None => RecordingInfo {
@@ -135,4 +139,77 @@ pub async fn assessment_pdf(
     .map_err(|e| ApiError::Internal(format!("PDF task: {e}")))?
     .map_err(|e| ApiError::Internal(format!("PDF of {id}: {e}")))?;
     Ok(pdf_response(bytes, &format!("assessment-{id}.pdf")))
+}
+
+/// The period and paper of an operator's PDF.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct OperatorReportQuery {
+    /// First day, YYYY-MM-DD (inclusive; open when absent).
+    #[param(format = Date)]
+    pub from: Option<String>,
+    /// Last day, YYYY-MM-DD (inclusive; open when absent).
+    #[param(format = Date)]
+    pub to: Option<String>,
+    /// `a4` (the default) or `letter`.
+    #[param(value_type = Option<Paper>, inline)]
+    pub paper: Option<String>,
+}
+
+/// An operator as a PDF: the profile, the period's days with their activities, the daily A(8) and VDV
+/// against the Directive's action and limit values (table and plot), and the working-life R year by year
+/// (table and plot), or why there is none (no `birth_year`, no day with S_ed).
+#[utoipa::path(
+    get, path = "/api/v1/operators/{id}/report.pdf", tag = "operators", operation_id = "operator_report_pdf",
+    params(("id" = String, Path, description = "Operator id"), OperatorReportQuery),
+    responses(
+        (status = 200, description = "The report (a PDF document)", body = String, content_type = "application/pdf"),
+        (status = 400, description = "A date does not parse, or `paper` is neither a4 nor letter", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such operator for this tenant", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "A day's activities add up to more than 24 h (`detail` names the date)", body = Problem, content_type = "application/problem+json"),
+    ),
+    security(("bearer" = []))
+)]
+pub async fn operator_pdf(
+    State(ctx): State<ApiContext>,
+    Tenant(tenant): Tenant,
+    Path(id): Path<String>,
+    ApiQuery(q): ApiQuery<OperatorReportQuery>,
+) -> Result<Response, ApiError> {
+    let paper = PaperQuery { paper: q.paper }.paper()?;
+    let (from, to) = parse_range(&DaysQuery {
+        from: q.from,
+        to: q.to,
+    })?;
+    let operator = load_operator(&ctx, &tenant, &id).await?;
+    let today = chrono::Utc::now().date_naive();
+    let days = operator_days(&*ctx.store, &tenant, &operator, from, to).await?;
+    // The working life stands on every day up to today, whatever the period shown.
+    let lifetime = operator_days(&*ctx.store, &tenant, &operator, None, Some(today)).await?;
+    let working_life = match working_life_of(&operator, &lifetime, today) {
+        Ok(life) => Ok(life),
+        Err(e @ (DaysError::InvalidOperator { .. } | DaysError::InvalidFigures { .. })) => {
+            Err(e.to_string())
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let views: Vec<_> = days.into_iter().map(|(_, d)| d).collect();
+    let filename = format!("operator-{}.pdf", operator.id);
+    let bytes = tokio::task::spawn_blocking(move || {
+        let doc = OperatorDocument {
+            operator: &operator,
+            from,
+            to,
+            days: &views,
+            working_life,
+            today,
+            generated_at: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+        };
+        pdf::render_operator(&doc, paper)
+    })
+    .await
+    .map_err(|e| ApiError::Internal(format!("PDF task: {e}")))?
+    .map_err(|e| ApiError::Internal(format!("operator PDF: {e}")))?;
+    Ok(pdf_response(bytes, &filename))
 }

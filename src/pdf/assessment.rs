@@ -80,7 +80,7 @@ pub struct AssessmentDocument<'a> {
     pub generated_at: String,
 }
 
-fn tone_color(tone: Tone) -> Rgb {
+pub(super) fn tone_color(tone: Tone) -> Rgb {
     match tone {
         Tone::Ok => (0, 120, 50),
         Tone::Warn => (180, 100, 0),
@@ -89,14 +89,14 @@ fn tone_color(tone: Tone) -> Rgb {
     }
 }
 
-fn or_dash(v: &Option<String>) -> String {
+pub(super) fn or_dash(v: &Option<String>) -> String {
     v.clone()
         .filter(|s| !s.is_empty())
         .unwrap_or_else(|| "—".into())
 }
 
 /// `value unit`, or "—".
-fn with_unit(value: Option<f64>, unit: &str) -> String {
+pub(super) fn with_unit(value: Option<f64>, unit: &str) -> String {
     match value {
         Some(v) if unit.is_empty() => num(v),
         Some(v) => format!("{} {unit}", num(v)),
@@ -632,23 +632,32 @@ fn spine_section(flow: &mut Flow, report: &Report) {
 
 fn figures_section(flow: &mut Flow, figures: &[Figure]) -> Result<(), PdfError> {
     flow.heading("Plots");
-    let options = usvg::Options {
-        fontdb: Arc::clone(&FONTS.svg_fonts),
-        font_family: "DejaVu Sans".into(),
-        ..usvg::Options::default()
-    };
     for figure in figures {
-        match &figure.svg {
-            Ok(svg) => {
-                let tree = usvg::Tree::from_str(svg, &options)
-                    .map_err(|e| PdfError::Svg(format!("{}: {e}", figure.name)))?;
-                flow.figure(Arc::new(tree), figure.caption);
-            }
-            Err(why) => flow.paragraph(
-                &format!("{}: no plot ({why}).", figure.caption),
-                Style::SMALL,
-            ),
+        let svg = figure.svg.as_deref().map_err(String::as_str);
+        svg_figure(flow, figure.name, figure.caption, svg)?;
+    }
+    Ok(())
+}
+
+/// One plot drawn as vectors with its caption, or a line saying why there is none.
+pub(super) fn svg_figure(
+    flow: &mut Flow,
+    name: &str,
+    caption: &str,
+    svg: Result<&str, &str>,
+) -> Result<(), PdfError> {
+    match svg {
+        Ok(svg) => {
+            let options = usvg::Options {
+                fontdb: Arc::clone(&FONTS.svg_fonts),
+                font_family: "DejaVu Sans".into(),
+                ..usvg::Options::default()
+            };
+            let tree = usvg::Tree::from_str(svg, &options)
+                .map_err(|e| PdfError::Svg(format!("{name}: {e}")))?;
+            flow.figure(Arc::new(tree), caption);
         }
+        Err(why) => flow.paragraph(&format!("{caption}: no plot ({why})."), Style::SMALL),
     }
     Ok(())
 }

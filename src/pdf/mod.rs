@@ -13,10 +13,13 @@ mod fonts;
 pub mod format;
 /// Text, tables and figures flowed onto pages.
 mod layout;
+/// The operator report's content.
+pub mod operator;
 /// The display list drawn with krilla.
 mod render;
 
 pub use assessment::{AssessmentDocument, Figure, RecordingInfo, figures, render_assessment};
+pub use operator::{OperatorDocument, render_operator};
 
 use std::str::FromStr;
 

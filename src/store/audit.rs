@@ -31,10 +31,12 @@ pub enum AuditAction {
     DaysExported,
     /// An assessment's PDF report was downloaded.
     ReportExported,
+    /// An operator's PDF report was downloaded.
+    OperatorReportExported,
 }
 
 impl AuditAction {
-    const ALL: [Self; 8] = [
+    const ALL: [Self; 9] = [
         Self::KeyCreated,
         Self::KeyRevoked,
         Self::RecordingDeleted,
@@ -43,6 +45,7 @@ impl AuditAction {
         Self::OperatorErased,
         Self::DaysExported,
         Self::ReportExported,
+        Self::OperatorReportExported,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -55,6 +58,7 @@ impl AuditAction {
             Self::OperatorErased => "operator_erased",
             Self::DaysExported => "days_exported",
             Self::ReportExported => "report_exported",
+            Self::OperatorReportExported => "operator_report_exported",
         }
     }
 }

@@ -37,6 +37,8 @@ pub struct RecordingMeta {
     pub mean_ms2: Xyz<f64>,
     /// What the decoder learnt (format, units, columns, time column) and its warnings.
     pub source: SourceInfo,
+    /// SHA-256 (hex) of the uploaded file's bytes; none for recordings stored before it was kept.
+    pub content_sha256: Option<String>,
 }
 
 impl RecordingMeta {
@@ -61,7 +63,14 @@ impl RecordingMeta {
             duration_s: recording.duration_s(),
             mean_ms2: Xyz::new(mean(Axis::X), mean(Axis::Y), mean(Axis::Z)),
             source,
+            content_sha256: None,
         }
+    }
+
+    /// The same metadata, naming the SHA-256 (hex) of the file it was decoded from.
+    pub fn with_content_sha256(mut self, sha256_hex: String) -> Self {
+        self.content_sha256 = Some(sha256_hex);
+        self
     }
 
     /// The decoder's warnings, which every assessment of the recording repeats.
@@ -86,10 +95,11 @@ struct MetaRow {
     mean_y_ms2: f64,
     mean_z_ms2: f64,
     source: String,
+    content_sha256: Option<String>,
 }
 
 const META_COLUMNS: &str = "id, created_at, operator_id, vehicle_id, measured_at, file_name, sample_rate_hz, \
-     samples, duration_s, mean_x_ms2, mean_y_ms2, mean_z_ms2, source";
+     samples, duration_s, mean_x_ms2, mean_y_ms2, mean_z_ms2, source, content_sha256";
 
 impl TryFrom<MetaRow> for RecordingMeta {
     type Error = StoreError;
@@ -113,6 +123,7 @@ impl TryFrom<MetaRow> for RecordingMeta {
             duration_s: r.duration_s,
             mean_ms2: Xyz::new(r.mean_x_ms2, r.mean_y_ms2, r.mean_z_ms2),
             source,
+            content_sha256: r.content_sha256,
         })
     }
 }
@@ -259,8 +270,9 @@ macro_rules! recording_rows {
                     .map_err(|_| StoreError::Corrupt(format!("samples {}", meta.samples)))?;
                 sqlx::query(
                     "INSERT INTO recordings (id, tenant, created_at, operator_id, vehicle_id, measured_at, file_name, \
-                     sample_rate_hz, samples, chunk_samples, duration_s, mean_x_ms2, mean_y_ms2, mean_z_ms2, source) \
-                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15)",
+                     sample_rate_hz, samples, chunk_samples, duration_s, mean_x_ms2, mean_y_ms2, mean_z_ms2, source, \
+                     content_sha256) \
+                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16)",
                 )
                 .bind(&meta.id)
                 .bind(tenant)
@@ -277,6 +289,7 @@ macro_rules! recording_rows {
                 .bind(meta.mean_ms2.y)
                 .bind(meta.mean_ms2.z)
                 .bind(source)
+                .bind(&meta.content_sha256)
                 .execute(&mut **tx)
                 .await?;
                 Self::insert_chunk_refs(tx, &meta.id, chunks).await

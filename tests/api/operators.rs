@@ -26,7 +26,7 @@ async fn recorded_activity(app: &TestApp, operator: &str, measured_at: &str, hou
 }
 
 /// [`recorded_activity`] with an `exposure.activity` label and more upload query (`&vehicle_id=…`).
-async fn labelled_activity(
+pub(crate) async fn labelled_activity(
     app: &TestApp,
     operator: &str,
     measured_at: &str,
@@ -55,7 +55,7 @@ async fn labelled_activity(
     done
 }
 
-async fn operator_by_external_id(app: &TestApp, external_id: &str) -> Value {
+pub(crate) async fn operator_by_external_id(app: &TestApp, external_id: &str) -> Value {
     let list = app.get_json("/api/v1/operators?limit=500").await;
     list["items"]
         .as_array()

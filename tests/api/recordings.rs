@@ -188,11 +188,18 @@ async fn a_wav_upload_takes_its_rate_from_the_header_and_its_scale_from_the_quer
     );
 
     let r = app
-        .upload(wav, "audio/wav", "?scale_ms2_per_unit=0.001,0.002,0.004")
+        .upload(
+            wav.clone(),
+            "audio/wav",
+            "?scale_ms2_per_unit=0.001,0.002,0.004",
+        )
         .await;
     assert_eq!(r.status(), 201);
     let s: serde_json::Value = r.json().await.unwrap();
     assert_eq!(s["format"], "wav");
+    // Whoever holds the file can check that the recording is it.
+    use sha2::{Digest, Sha256};
+    assert_eq!(s["content_sha256"], hex::encode(Sha256::digest(&wav)));
     assert_eq!(s["sample_rate_hz"], 250.0);
     assert_eq!(s["samples"], 1000);
     let (recording, _) = app
@@ -214,5 +221,49 @@ async fn a_wav_upload_takes_its_rate_from_the_header_and_its_scale_from_the_quer
             );
         }
     }
+
+    // The same samples stored as z, x, y and named so by `channels`: the same recording.
+    let turned: Vec<[i16; 3]> = frames.iter().map(|f| [f[2], f[0], f[1]]).collect();
+    let r = app
+        .upload(
+            pcm16_wav(250, &turned),
+            "audio/wav",
+            "?scale_ms2_per_unit=0.004,0.001,0.002&channels=z,x,y",
+        )
+        .await;
+    assert_eq!(r.status(), 201);
+    let t: serde_json::Value = r.json().await.unwrap();
+    assert_eq!(
+        t["source"]["columns"],
+        serde_json::json!(["ch2", "ch3", "ch1"])
+    );
+    let (same, _) = app
+        .store
+        .load_recording(&t["id"].as_str().unwrap().parse().unwrap())
+        .await
+        .unwrap();
+    for axis in spinedose_core::Axis::ALL {
+        assert_eq!(same.axis(axis), recording.axis(axis), "{axis}");
+    }
+    // A list that does not fit the file, or does not parse, names the `channels` field.
+    let p = problem(
+        app.upload(
+            pcm16_wav(250, &turned),
+            "audio/wav",
+            "?scale_ms2_per_unit=0.001&channels=z,x,y,-",
+        )
+        .await,
+        422,
+    )
+    .await;
+    assert_eq!(p["code"], "invalid_channels", "{p}");
+    assert_eq!(p["field"], "channels", "{p}");
+    let p = problem(
+        app.upload(pcm16_wav(250, &turned), "audio/wav", "?channels=z,z,y")
+            .await,
+        400,
+    )
+    .await;
+    assert_eq!(p["field"], "channels", "{p}");
     app.stop().await;
 }

@@ -50,6 +50,8 @@ pub enum IngestErrorKind {
     InvalidWav,
     /// Integer PCM WAV without `scale_ms2_per_unit`, or a scale that does not fit the channels.
     InvalidScale,
+    /// A WAV channel list (`channels`) that does not fit the file.
+    InvalidChannels,
 }
 
 impl IngestErrorKind {
@@ -77,6 +79,7 @@ impl IngestErrorKind {
             Self::UnknownFormat => "unknown_format",
             Self::InvalidWav => "invalid_wav",
             Self::InvalidScale => "invalid_scale",
+            Self::InvalidChannels => "invalid_channels",
         }
     }
 }

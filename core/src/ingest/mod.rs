@@ -16,11 +16,13 @@ mod raw;
 mod time;
 mod units;
 mod wav;
+mod wav_channels;
 
 pub use axis_map::{AxisMap, AxisMapError};
 pub use error::{IngestError, IngestErrorKind};
 pub use time::TimeKind;
 pub use units::{Units, UnknownUnits};
+pub use wav_channels::{ChannelUse, WavChannels, WavChannelsError};
 
 use crate::{Axis, Recording, RecordingError, SampleRate, Warning};
 use serde::{Deserialize, Serialize};
@@ -135,6 +137,8 @@ pub struct IngestOptions {
     /// WAV calibration, m/s² per sample unit: empty (none), one value for every channel or one per
     /// channel. Required for integer PCM; float WAV is in `units` (m/s² by default) when empty.
     pub scale_ms2_per_unit: Vec<f64>,
+    /// What each WAV channel holds, in the file's order; `None`: x, y, z, then extras.
+    pub wav_channels: Option<WavChannels>,
 }
 
 /// Where the samples came from and what the parser decided.
@@ -236,8 +240,9 @@ pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded
                 decoded.source.warnings.push(Warning::new(
                     "wav_channels_ignored",
                     format!(
-                        "the WAV file has {} channels: x, y, z are channels 1–3; {} ignored",
+                        "the WAV file has {} channels; x, y, z are {}; {} ignored",
                         wav.ignored.len() + 3,
+                        decoded.source.columns.join(", "),
                         wav.ignored.join(", ")
                     ),
                 ));

@@ -1,15 +1,18 @@
 //! WAV: RIFF/WAVE with a `WAVE_FORMAT_PCM` (16/24/32-bit), `WAVE_FORMAT_IEEE_FLOAT` (32/64-bit) or
 //! `WAVE_FORMAT_EXTENSIBLE` (either subformat) `fmt ` chunk. The rate comes from the header.
 //!
-//! Channels 1–3 are x, y, z (before the axis map); further channels are ignored with a warning. Integer
-//! PCM carries no unit, so it needs `scale_ms2_per_unit` (one value, or one per channel); float samples are
-//! in `units` (m/s² when nothing says), or scaled when a scale is given.
+//! Channels 1–3 are x, y, z (before the axis map) unless `wav_channels` names each channel; further
+//! channels are ignored with a warning. Integer PCM carries no unit, so it needs `scale_ms2_per_unit` (one
+//! value, or one per channel of the file); float samples are in `units` (m/s² when nothing says), or scaled
+//! when a scale is given.
 //!
 //! The reader is ours rather than `hound`'s: hound 3.5 refuses IEEE float64 and reports no byte
 //! offsets. It streams: only the x, y, z samples are kept.
 
 use super::error::{IngestError, IngestErrorKind};
+use super::wav_channels::{ChannelUse, WavChannels};
 use super::{Columns, IngestOptions, Units};
+use crate::Axis;
 use std::io::{ErrorKind, Read};
 
 const WAVE_FORMAT_PCM: u16 = 0x0001;
@@ -59,7 +62,7 @@ pub(super) struct WavData {
     pub rate_hz: f64,
     pub units: Units,
     pub units_assumed: bool,
-    /// Names of the channels beyond the third (ignored).
+    /// Names of the channels not read as x, y, z (ignored).
     pub ignored: Vec<String>,
 }
 
@@ -229,8 +232,71 @@ fn parse_fmt(b: &[u8], at: u64) -> Result<Fmt, IngestError> {
     })
 }
 
-/// m/s² per unit of each of the three used channels, from the options and the encoding.
-fn scales(fmt: &Fmt, options: &IngestOptions) -> Result<([f64; 3], Units, bool), IngestError> {
+/// Which file channel holds source x, y, z, and the names of the others.
+struct Layout {
+    index: [usize; 3],
+    names: [String; 3],
+    ignored: Vec<String>,
+}
+
+fn layout(
+    fmt: &Fmt,
+    channels: Option<&WavChannels>,
+    data_start: u64,
+) -> Result<Layout, IngestError> {
+    let Some(list) = channels else {
+        if fmt.channels < 3 {
+            return Err(IngestError::new(
+                IngestErrorKind::MissingColumns,
+                format!(
+                    "the WAV file has {} channel(s): x, y and z (channels 1–3) are needed",
+                    fmt.channels
+                ),
+            )
+            .at_byte(data_start));
+        }
+        return Ok(Layout {
+            index: [0, 1, 2],
+            names: [0, 1, 2].map(channel_name),
+            ignored: (3..fmt.channels).map(channel_name).collect(),
+        });
+    };
+    if list.uses().len() != fmt.channels {
+        return Err(IngestError::new(
+            IngestErrorKind::InvalidChannels,
+            format!(
+                "channels names {} channel(s) ({list}); the WAV file has {}",
+                list.uses().len(),
+                fmt.channels
+            ),
+        )
+        .with_field("channels")
+        .at_byte(data_start));
+    }
+    let index = Axis::ALL.map(|a| list.index_of(a));
+    let ignored = list
+        .uses()
+        .iter()
+        .enumerate()
+        .filter_map(|(i, u)| match u {
+            ChannelUse::Seat(_) => None,
+            ChannelUse::Extra(name) => Some(format!("ch{} ({name})", i + 1)),
+            ChannelUse::Unused => Some(format!("ch{}", i + 1)),
+        })
+        .collect();
+    Ok(Layout {
+        index,
+        names: index.map(|i| format!("ch{}", i + 1)),
+        ignored,
+    })
+}
+
+/// m/s² per unit of source x, y, z (file channels `index`), from the options and the encoding.
+fn scales(
+    fmt: &Fmt,
+    options: &IngestOptions,
+    index: [usize; 3],
+) -> Result<([f64; 3], Units, bool), IngestError> {
     let list = &options.scale_ms2_per_unit;
     if list.is_empty() {
         return match fmt.encoding {
@@ -256,7 +322,7 @@ fn scales(fmt: &Fmt, options: &IngestOptions) -> Result<([f64; 3], Units, bool),
     }
     let per = match list.len() {
         1 => [list[0]; 3],
-        n if n == fmt.channels => [list[0], list[1], list[2]],
+        n if n == fmt.channels => index.map(|i| list[i]),
         n => {
             return Err(scale_error(format!(
                 "{n} scale_ms2_per_unit values for {} channels: give one, or one per channel",
@@ -343,17 +409,8 @@ pub(super) fn read_wav<R: Read>(
     let Some(fmt) = fmt else {
         return Err(invalid("no fmt chunk", data_start));
     };
-    if fmt.channels < 3 {
-        return Err(IngestError::new(
-            IngestErrorKind::MissingColumns,
-            format!(
-                "the WAV file has {} channel(s): x, y and z (channels 1–3) are needed",
-                fmt.channels
-            ),
-        )
-        .at_byte(data_start));
-    }
-    let (per, units, units_assumed) = scales(&fmt, options)?;
+    let layout = layout(&fmt, options.wav_channels.as_ref(), data_start)?;
+    let (per, units, units_assumed) = scales(&fmt, options, layout.index)?;
     if let Some(d) = options.sample_rate {
         let header = f64::from(fmt.rate_hz);
         if (d.hz() - header).abs() > 0.01 * header {
@@ -407,17 +464,18 @@ pub(super) fn read_wav<R: Read>(
         let whole = n - n % block;
         for (f, frame) in buf[..whole].chunks_exact(block).enumerate() {
             for (c, slot) in samples.iter_mut().enumerate() {
-                let raw = decode_sample(fmt.encoding, &frame[c * width..]);
+                let channel = layout.index[c];
+                let raw = decode_sample(fmt.encoding, &frame[channel * width..]);
                 let s = if per[c] == 1.0 { raw } else { raw * per[c] } as f32;
                 if !s.is_finite() {
                     let index = slot.len();
-                    let name = channel_name(c);
+                    let name = &layout.names[c];
                     return Err(IngestError::new(
                         IngestErrorKind::NonFinite,
                         format!("sample {index} of {name} is not a finite number: {raw}"),
                     )
                     .with_field(format!("{name}[{index}]"))
-                    .at_byte(at + (f * block + c * width) as u64));
+                    .at_byte(at + (f * block + channel * width) as u64));
                 }
                 slot.push(s);
             }
@@ -443,12 +501,12 @@ pub(super) fn read_wav<R: Read>(
     Ok(WavData {
         columns: Columns {
             samples,
-            names: [0, 1, 2].map(channel_name),
+            names: layout.names,
         },
         rate_hz: f64::from(fmt.rate_hz),
         units,
         units_assumed,
-        ignored: (3..fmt.channels).map(channel_name).collect(),
+        ignored: layout.ignored,
     })
 }
 

@@ -1,6 +1,9 @@
 //! The SVG plots of an assessment (plotters), as pure functions of the report and the model's stored
 //! series: the API serves them (`src/http/plots.rs`) and the PDF report embeds the same SVGs as vectors.
 
+/// An operator's plots: days and working life.
+pub mod operator;
+
 use plotters::prelude::*;
 use spinedose_core::decimate::SeriesPoints;
 use spinedose_core::irf::ENDURANCE_LIMIT_PERCENT;

@@ -1,0 +1,165 @@
+//! `--channels` / `channels=`: what each channel of a WAV file holds, in the file's order. Without it the
+//! channels are x, y, z then extras; with it a logger whose channels are z, x, y (or whose first channel is
+//! a tachometer) is read without re-recording.
+
+use crate::Axis;
+use std::fmt;
+use std::str::FromStr;
+
+/// Names of the extra channels, as the CSV header spells them. The model does not use them yet: they are
+/// recognised so a channel list can say what it holds, and reported as ignored.
+const EXTRA: [&str; 6] = [
+    "floor_x", "floor_y", "floor_z", "head_x", "head_y", "head_z",
+];
+
+/// What one channel of the file holds.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ChannelUse {
+    /// A seat axis (before the axis map), `x`, `y`, `z` or `seat_x`, `seat_y`, `seat_z`.
+    Seat(Axis),
+    /// A floor or head channel (`floor_z`, …), read past and named in the warning.
+    Extra(&'static str),
+    /// `-`: a channel that holds nothing of ours.
+    Unused,
+}
+
+/// One [`ChannelUse`] per channel of the file, holding each seat axis exactly once and no extra twice.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WavChannels(Vec<ChannelUse>);
+
+/// Why a channel list is refused.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum WavChannelsError {
+    #[error(
+        "channel {position} is {name:?}: expected x, y, z (or seat_x, seat_y, seat_z), floor_x, \
+         floor_y, floor_z, head_x, head_y, head_z, or - for an unused channel"
+    )]
+    UnknownName { position: usize, name: String },
+    #[error("{name} is named twice (channels {first} and {second})")]
+    Twice {
+        name: String,
+        first: usize,
+        second: usize,
+    },
+    #[error("no channel is named {0}: x, y and z are each needed once")]
+    Missing(Axis),
+}
+
+impl WavChannels {
+    /// Channels in the file's order.
+    pub fn uses(&self) -> &[ChannelUse] {
+        &self.0
+    }
+
+    /// The file channel (0-based) that holds seat `axis`.
+    pub fn index_of(&self, axis: Axis) -> usize {
+        self.0
+            .iter()
+            .position(|u| *u == ChannelUse::Seat(axis))
+            // A constructed list holds every axis; 0 is never reached.
+            .unwrap_or(0)
+    }
+}
+
+fn use_of(name: &str) -> Option<ChannelUse> {
+    let axis = |s: &str| match s {
+        "x" => Some(Axis::X),
+        "y" => Some(Axis::Y),
+        "z" => Some(Axis::Z),
+        _ => None,
+    };
+    if name == "-" {
+        return Some(ChannelUse::Unused);
+    }
+    if let Some(a) = axis(name).or_else(|| name.strip_prefix("seat_").and_then(axis)) {
+        return Some(ChannelUse::Seat(a));
+    }
+    EXTRA
+        .iter()
+        .find(|e| **e == name)
+        .map(|e| ChannelUse::Extra(e))
+}
+
+impl FromStr for WavChannels {
+    type Err = WavChannelsError;
+
+    /// `z,x,y` or `seat_x, seat_y, seat_z, -, floor_z` (case-insensitive, spaces ignored).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let mut uses = Vec::new();
+        for (i, raw) in s.split(',').enumerate() {
+            let name = raw.trim().to_ascii_lowercase();
+            let u = use_of(&name).ok_or_else(|| WavChannelsError::UnknownName {
+                position: i + 1,
+                name: raw.trim().to_owned(),
+            })?;
+            if u != ChannelUse::Unused
+                && let Some(first) = uses.iter().position(|v| *v == u)
+            {
+                return Err(WavChannelsError::Twice {
+                    name: name_of(&u),
+                    first: first + 1,
+                    second: i + 1,
+                });
+            }
+            uses.push(u);
+        }
+        for axis in Axis::ALL {
+            if !uses.contains(&ChannelUse::Seat(axis)) {
+                return Err(WavChannelsError::Missing(axis));
+            }
+        }
+        Ok(Self(uses))
+    }
+}
+
+fn name_of(u: &ChannelUse) -> String {
+    match u {
+        ChannelUse::Seat(a) => a.to_string(),
+        ChannelUse::Extra(e) => (*e).to_owned(),
+        ChannelUse::Unused => "-".to_owned(),
+    }
+}
+
+impl fmt::Display for WavChannels {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names: Vec<String> = self.0.iter().map(name_of).collect();
+        f.write_str(&names.join(","))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_list_names_each_axis_once_in_the_files_order() {
+        let c: WavChannels = "Z, seat_x ,-,y,floor_z".parse().unwrap();
+        assert_eq!(c.index_of(Axis::X), 1);
+        assert_eq!(c.index_of(Axis::Y), 3);
+        assert_eq!(c.index_of(Axis::Z), 0);
+        assert_eq!(c.uses()[2], ChannelUse::Unused);
+        assert_eq!(c.uses()[4], ChannelUse::Extra("floor_z"));
+        assert_eq!(c.to_string(), "z,x,-,y,floor_z");
+    }
+
+    #[test]
+    fn bad_lists_say_what_is_wrong() {
+        assert_eq!(
+            "x,y".parse::<WavChannels>(),
+            Err(WavChannelsError::Missing(Axis::Z))
+        );
+        assert_eq!(
+            "x,y,z,seat_y".parse::<WavChannels>(),
+            Err(WavChannelsError::Twice {
+                name: "y".into(),
+                first: 2,
+                second: 4
+            })
+        );
+        assert!(matches!(
+            "x,y,z,tacho".parse::<WavChannels>(),
+            Err(WavChannelsError::UnknownName { position: 4, .. })
+        ));
+        assert!("x,-,-,y,z".parse::<WavChannels>().is_ok());
+    }
+}
