@@ -1,8 +1,13 @@
 //! 8-hour, 1 kHz seat z record (28.8 M samples) through the 4-body model: RK4 (sub-stepped, one sub-step
 //! per sample at 1 kHz; on linear contact its per-sample map runs in the exact step's fused loop) and the
-//! exact first-order-hold step, with and without keeping the series.
+//! exact first-order-hold step, with and without keeping the series; and RK4's two routes on linear
+//! contact side by side, the fused per-sample map against the stage-by-stage loop it equals to rounding
+//! (`rk4_route/*`, same sink: the L5/S1 force summed).
+//!
+//! `cargo bench -p spinedose-core --bench spine`
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use spinedose_core::spine::rk4::{Rk4Route, simulate_route};
 use spinedose_core::spine::{Integrator, SpineOptions, simulate, simulate_summary};
 use spinedose_core::{BodyMass, SampleRate};
 use std::hint::black_box;
@@ -50,6 +55,19 @@ fn bench(c: &mut Criterion) {
         });
         g.bench_function(format!("{integrator:?}/series"), |b| {
             b.iter(|| black_box(simulate(black_box(&input), fs, mass, &o).unwrap()))
+        });
+    }
+    let o = SpineOptions::default();
+    for route in [Rk4Route::FusedMap, Rk4Route::StageByStage] {
+        g.bench_function(format!("rk4_route/{route:?}"), |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                let r = simulate_route(black_box(&input), fs, mass, &o, route, |_, s| {
+                    acc += s.l5s1_force_n
+                })
+                .unwrap();
+                black_box((r, acc))
+            })
         });
     }
     g.finish();

@@ -1,11 +1,11 @@
 //! The pipeline's stages as the service runs them, on an 8-hour triaxial record at 1 kHz (28.8 M samples
 //! per axis): the ISO 2631-5 stage (resampling to 160 Hz + lumbar models + peaks + doses), and the whole
-//! `assess` without series.
+//! `assess` without series, its stages concurrent (the default) and serial.
 //!
 //! `cargo bench -p spinedose-core --bench stages`
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use spinedose_core::assessment::{AssessmentOptions, assess};
+use spinedose_core::assessment::{AssessmentOptions, StageScheduling, assess};
 use spinedose_core::condition::resample;
 use spinedose_core::iso2631_5;
 use spinedose_core::{Exposure, Recording, SampleRate, Subject};
@@ -59,10 +59,13 @@ fn bench(c: &mut Criterion) {
     group.bench_function("iso2631_5_stage", |b| {
         b.iter(|| iso2631_5::evaluate(&resample(black_box(&rec), at_160), &exposure))
     });
-    group.bench_function("assess_without_series", |b| {
-        let options = AssessmentOptions::new(exposure, subject);
-        b.iter(|| assess(black_box(rec.clone()), vec![], &options, None, &mut |_| {}))
-    });
+    for stages in [StageScheduling::Concurrent, StageScheduling::Serial] {
+        group.bench_function(format!("assess_without_series/{stages:?}"), |b| {
+            let mut options = AssessmentOptions::new(exposure, subject);
+            options.stages = stages;
+            b.iter(|| assess(black_box(rec.clone()), vec![], &options, None, &mut |_| {}))
+        });
+    }
     group.finish();
 }
 

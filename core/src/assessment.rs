@@ -42,6 +42,21 @@ pub struct AssessmentOptions {
     pub irf: IrfParams,
     /// `exposure.activity`: a label the report repeats; no figure depends on it.
     pub activity: Option<ActivityLabel>,
+    /// Whether the independent stages run concurrently (the default) or one after the other on the
+    /// caller's thread; the report is bit-identical either way. Not a request field: the caller's choice.
+    pub stages: StageScheduling,
+}
+
+/// How [`assess`] schedules its independent stages (ISO 2631-1, ISO 2631-5:2004, the spine model,
+/// ISO 2631-5:2018), which only read the conditioned record.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StageScheduling {
+    /// On rayon's global pool (sized to the machine, shared by every assessment of the process).
+    #[default]
+    Concurrent,
+    /// In order on the calling thread, touching no pool: for a caller that already runs one assessment
+    /// per core (a worker pool with several jobs in flight) and wants no extra threads at all.
+    Serial,
 }
 
 impl AssessmentOptions {
@@ -56,6 +71,7 @@ impl AssessmentOptions {
             constants_2018: Constants2018::default(),
             irf: IrfParams::default(),
             activity: None,
+            stages: StageScheduling::default(),
         }
     }
 }
@@ -79,25 +95,37 @@ pub fn assess(
     let rec = conditioned.recording;
     progress(0.05);
 
-    // The stages only read the conditioned record: they run concurrently on rayon's pool (sized to the
-    // machine and shared by every assessment in the process, so several jobs never oversubscribe the
-    // cores). Each keeps its own warnings, appended below in the serial order, so the report is the same
-    // whatever the scheduling.
+    // The stages only read the conditioned record: by default they run concurrently on rayon's pool
+    // (sized to the machine and shared by every assessment in the process, so several jobs never
+    // oversubscribe the cores). Each keeps its own warnings, appended below in the serial order, and no
+    // stage reads another's result, so the report is the same bit for bit whatever the scheduling.
     let ((iso2631_1, w1), ((iso2631_5, w5), ((spine_run, w_spine), (iso2631_5_2018, w18)))) =
-        rayon::join(
-            || stage_iso2631_1(&rec, options),
-            || {
-                rayon::join(
-                    || stage_iso2631_5(&rec, options),
-                    || {
-                        rayon::join(
-                            || stage_spine(&rec, options, series),
-                            || stage_iso2631_5_2018(&rec, options),
-                        )
-                    },
-                )
-            },
-        );
+        match options.stages {
+            StageScheduling::Concurrent => rayon::join(
+                || stage_iso2631_1(&rec, options),
+                || {
+                    rayon::join(
+                        || stage_iso2631_5(&rec, options),
+                        || {
+                            rayon::join(
+                                || stage_spine(&rec, options, series),
+                                || stage_iso2631_5_2018(&rec, options),
+                            )
+                        },
+                    )
+                },
+            ),
+            StageScheduling::Serial => (
+                stage_iso2631_1(&rec, options),
+                (
+                    stage_iso2631_5(&rec, options),
+                    (
+                        stage_spine(&rec, options, series),
+                        stage_iso2631_5_2018(&rec, options),
+                    ),
+                ),
+            ),
+        };
     let (spine_report, route) = spine_run;
     let iso2631_5_2018 = iso2631_5_2018
         .map(|section| with_seat_contact(section, spine_report.as_ref(), &options.constants_2018));

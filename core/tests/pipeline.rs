@@ -1,11 +1,13 @@
 //! The whole pipeline (ingest → condition → every section) against invariances that a wrong conditioning
 //! or unit handling would break: a gravity offset or a change of units must not change any figure.
 
-use spinedose_core::assessment::{AssessmentOptions, assess};
+use spinedose_core::assessment::{AssessmentOptions, StageScheduling, assess};
 use spinedose_core::condition::{GravityRemoval, condition};
 use spinedose_core::decimate::{SeriesPoints, decimate};
 use spinedose_core::ingest::{IngestOptions, decode};
+use spinedose_core::irf::ModelRoute;
 use spinedose_core::report::Report;
+use spinedose_core::spine::rk4::{Rk4Route, simulate_route};
 use spinedose_core::spine::{DecimatingSink, SeriesRow, SeriesSink, simulate};
 use spinedose_core::{Axis, Exposure, G_MS2, Recording, SampleRate, Subject};
 
@@ -293,4 +295,193 @@ fn a_series_sink_sees_the_model_series_and_does_not_change_the_report() {
     assert_eq!(*l5s1, decimate(&full, 500));
     let max = whole.l5s1_force_n.iter().fold(f32::MIN, |m, &v| m.max(v));
     assert!(l5s1.values.contains(&max), "the peak survives decimation");
+}
+
+const FIXTURES: [(&str, &[u8]); 5] = [
+    (
+        "seatpad_generic_1000Hz_ms2.csv",
+        include_bytes!("fixtures/seatpad_generic_1000Hz_ms2.csv"),
+    ),
+    (
+        "mems_logger_400Hz_g_iso8601.csv",
+        include_bytes!("fixtures/mems_logger_400Hz_g_iso8601.csv"),
+    ),
+    (
+        "shimmer_style_900Hz_unixms.csv",
+        include_bytes!("fixtures/shimmer_style_900Hz_unixms.csv"),
+    ),
+    (
+        "eu_locale_512Hz_semicolon_decimal_comma.csv",
+        include_bytes!("fixtures/eu_locale_512Hz_semicolon_decimal_comma.csv"),
+    ),
+    (
+        "hvm200_style_raw_7161Hz_f32le_xyz.bin",
+        include_bytes!("fixtures/hvm200_style_raw_7161Hz_f32le_xyz.bin"),
+    ),
+];
+
+/// The example recordings of tests/fixtures, decoded as the formats test decodes them.
+fn fixture_recordings() -> Vec<(&'static str, Recording)> {
+    FIXTURES
+        .iter()
+        .map(|&(name, bytes)| {
+            let options = IngestOptions {
+                file_name: Some(name.to_owned()),
+                sample_rate: name
+                    .ends_with(".bin")
+                    .then(|| SampleRate::new(7161.45833).unwrap()),
+                ..IngestOptions::default()
+            };
+            (name, decode(bytes, &options).unwrap().recording)
+        })
+        .collect()
+}
+
+/// Each float's bits, in order: equal only if the two reports are the same bit for bit (NaN included).
+fn report_bits(r: &Report) -> (String, Vec<u64>) {
+    fn walk(v: &serde_json::Value, out: &mut Vec<u64>) {
+        match v {
+            serde_json::Value::Number(n) => out.push(n.as_f64().unwrap_or(f64::NAN).to_bits()),
+            serde_json::Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+            serde_json::Value::Object(o) => o.values().for_each(|x| walk(x, out)),
+            _ => {}
+        }
+    }
+    let text = serde_json::to_string(r).unwrap();
+    let mut bits = Vec::new();
+    walk(&serde_json::to_value(r).unwrap(), &mut bits);
+    (text, bits)
+}
+
+/// Scheduling is all the concurrent stages change: the report and every streamed series row are the
+/// serial run's bit for bit, on the synthetic day and on every example recording.
+#[test]
+fn concurrent_stages_equal_the_serial_run_bit_for_bit() {
+    let mut cases = vec![("synthetic 1 kHz", recording(1000.0, 9.81))];
+    cases.extend(fixture_recordings());
+    for (name, rec) in cases {
+        let mut serial = options(GravityRemoval::Mean);
+        serial.stages = StageScheduling::Serial;
+        let concurrent = options(GravityRemoval::Mean);
+        assert_eq!(
+            concurrent.stages,
+            StageScheduling::Concurrent,
+            "the default"
+        );
+        let (mut rows_s, mut rows_c) = (Rows::default(), Rows::default());
+        let (mut prog_s, mut prog_c) = (Vec::new(), Vec::new());
+        let s = assess(rec.clone(), vec![], &serial, Some(&mut rows_s), &mut |p| {
+            prog_s.push(p)
+        });
+        let c = assess(rec, vec![], &concurrent, Some(&mut rows_c), &mut |p| {
+            prog_c.push(p)
+        });
+        assert!(s.spine.is_some() && s.iso2631_1.is_some(), "{name}");
+        assert_eq!(report_bits(&c), report_bits(&s), "{name}");
+        assert_eq!(c, s, "{name}");
+        assert_eq!(prog_c, prog_s, "{name}");
+        let bits = |rows: &Rows| {
+            rows.0
+                .iter()
+                .flat_map(|r| r.map(f32::to_bits))
+                .collect::<Vec<u32>>()
+        };
+        assert_eq!(bits(&rows_c), bits(&rows_s), "{name}");
+    }
+}
+
+/// Numbers of two JSON documents of the same shape: the largest relative difference, max(|a|, |b|) the
+/// scale. Any other difference (a key, a string, a flag) fails.
+fn max_rel_numbers(path: &str, a: &serde_json::Value, b: &serde_json::Value) -> f64 {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            let scale = x.abs().max(y.abs());
+            if scale == 0.0 {
+                0.0
+            } else {
+                (x - y).abs() / scale
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}");
+            x.iter()
+                .zip(y)
+                .enumerate()
+                .map(|(i, (u, v))| max_rel_numbers(&format!("{path}[{i}]"), u, v))
+                .fold(0.0, f64::max)
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(
+                x.keys().collect::<Vec<_>>(),
+                y.keys().collect::<Vec<_>>(),
+                "{path}"
+            );
+            x.iter()
+                .map(|(k, u)| max_rel_numbers(&format!("{path}.{k}"), u, &y[k]))
+                .fold(0.0, f64::max)
+        }
+        _ => {
+            assert_eq!(a, b, "{path}");
+            0.0
+        }
+    }
+}
+
+/// RK4 on linear contact now runs as one fused per-sample map: on every example recording the report's
+/// spine section and the IRF's model route (fed by the L5/S1 force) are the stage-by-stage RK4's
+/// within 1e-9 relative, figure by figure (before/after, the production path being the fused map).
+#[test]
+fn example_recordings_spine_figures_equal_the_stage_by_stage_rk4() {
+    let o = options(GravityRemoval::Mean);
+    let mut worst = 0.0f64;
+    for (name, rec) in fixture_recordings() {
+        let report = assess(rec.clone(), vec![], &o, None, &mut |_| {});
+        let z = condition(rec, o.gravity_removal).recording;
+        let run = |route: Rk4Route| {
+            let mut model = ModelRoute::new(o.subject.age_years(), z.rate(), &o.irf);
+            let spine = simulate_route(
+                z.axis(Axis::Z),
+                z.rate(),
+                o.subject.body_mass(),
+                &o.spine,
+                route,
+                // the route reads the force as the series stores it (f32), as the assessment feeds it
+                |_, s| model.push(f64::from(s.l5s1_force_n as f32)),
+            )
+            .unwrap();
+            let irf_model = model.finish(spine.l5s1_force_n.static_n);
+            (spine, irf_model)
+        };
+        let (after, after_irf) = run(Rk4Route::FusedMap);
+        let (before, before_irf) = run(Rk4Route::StageByStage);
+        // the fused route is the one the assessment runs
+        assert_eq!(report.spine.as_ref(), Some(&after), "{name}");
+        let irf = report.irf.as_ref().unwrap();
+        assert_eq!(irf.model, after_irf, "{name}");
+        let json = |v: serde_json::Result<serde_json::Value>| v.unwrap();
+        let d_spine = max_rel_numbers(
+            name,
+            &json(serde_json::to_value(&after)),
+            &json(serde_json::to_value(&before)),
+        );
+        let d_irf = max_rel_numbers(
+            name,
+            &json(serde_json::to_value(&after_irf)),
+            &json(serde_json::to_value(&before_irf)),
+        );
+        assert!(
+            d_spine <= 1e-9,
+            "{name}: spine section differs by {d_spine:e}"
+        );
+        assert!(
+            d_irf <= 1e-9,
+            "{name}: IRF model route differs by {d_irf:e}"
+        );
+        worst = worst.max(d_spine).max(d_irf);
+    }
+    println!(
+        "example recordings: spine and IRF model figures, fused vs stage-by-stage, max relative {worst:.3e}"
+    );
 }

@@ -686,3 +686,63 @@ fn rk4_fused_map_equals_the_stage_by_stage_rk4() {
         sub_steps_seen.contains(&7) && sub_steps_seen.contains(&1) && sub_steps_seen.contains(&3)
     );
 }
+
+/// A shock train over broadband vibration: a half-sine jolt of alternating sign every 7 s (as the 8-hour
+/// generator writes), on [`broadband`].
+fn shock_train(fs: f64, n: usize) -> Vec<f32> {
+    let base = broadband(fs, n, 0.8);
+    base.iter()
+        .enumerate()
+        .map(|(i, &b)| {
+            let t = i as f64 / fs;
+            let phase = t % 7.0;
+            let sign = if (t / 7.0) as u64 % 2 == 0 { 1.0 } else { -0.7 };
+            let jolt = if phase < 0.08 {
+                sign * 9.0 * (PI * phase / 0.08).sin()
+            } else {
+                0.0
+            };
+            (f64::from(b) + jolt) as f32
+        })
+        .collect()
+}
+
+/// The fused map is the stage-by-stage RK4 to rounding, not merely close: over 10⁵ steps every output
+/// series (seat and L5/S1 force, the four body accelerations, each a fixed linear function of the state)
+/// agrees to 1e-12 of its peak. A Q matrix off by one Taylor term, or the midpoint input taken as u_k
+/// instead of (u_k + u_{k+1})/2, differs by 1e-5 or more here.
+#[test]
+fn rk4_fused_map_equals_the_stage_by_stage_rk4_to_rounding_over_1e5_steps() {
+    let n = 100_000;
+    let cases: [(&str, f64, Vec<f32>); 4] = [
+        ("shock train 1000 Hz", 1000.0, shock_train(1000.0, n)),
+        ("sine 4.5 Hz at 1000 Hz", 1000.0, sine(1000.0, n, 4.5, 2.0)),
+        // two and three sub-steps per sample: the composed map, not only P(hA)
+        ("shock train 500 Hz", 500.0, shock_train(500.0, n)),
+        ("sine 11 Hz at 400 Hz", 400.0, sine(400.0, n, 11.0, 2.0)),
+    ];
+    let o = SpineOptions::default();
+    let mut worst = 0.0f64;
+    for (name, fs, input) in &cases {
+        let (map, a) = route_outputs(input, *fs, &o, mass(75.0), Rk4Route::FusedMap);
+        let (stages, b) = route_outputs(input, *fs, &o, mass(75.0), Rk4Route::StageByStage);
+        assert_eq!(map.sub_steps_per_sample, stages.sub_steps_per_sample);
+        // forces without their static part, so the comparison is to the dynamic peak, not the weight
+        let statics = [
+            map.seat_force_n.static_n,
+            map.l5s1_force_n.static_n,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        for (c, ((x, y), s)) in a.iter().zip(&b).zip(statics).enumerate() {
+            assert_eq!(x.len(), n);
+            let dynamic = |v: &[f64]| v.iter().map(|f| f - s).collect::<Vec<f64>>();
+            let d = rel_to_peak(&dynamic(x), &dynamic(y));
+            assert!(d <= 1e-12, "{name}: output {c} differs by {d:e}");
+            worst = worst.max(d);
+        }
+    }
+    println!("10^5 steps: max relative difference (to each series' peak) {worst:.3e}");
+}
