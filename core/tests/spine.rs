@@ -696,7 +696,11 @@ fn shock_train(fs: f64, n: usize) -> Vec<f32> {
         .map(|(i, &b)| {
             let t = i as f64 / fs;
             let phase = t % 7.0;
-            let sign = if (t / 7.0) as u64 % 2 == 0 { 1.0 } else { -0.7 };
+            let sign = if ((t / 7.0) as u64).is_multiple_of(2) {
+                1.0
+            } else {
+                -0.7
+            };
             let jolt = if phase < 0.08 {
                 sign * 9.0 * (PI * phase / 0.08).sin()
             } else {
