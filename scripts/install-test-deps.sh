@@ -2,7 +2,7 @@
 # Installs what the dashboard's browser test (tests/dashboard.rs) needs, only when it is missing:
 # Debian's chromium (/usr/bin/chromium), and playwright-core and axe-core from npm (tests/browser/node_modules,
 # exactly as pinned in tests/browser/package-lock.json), and moto's S3-compatible server (PyPI) for the s3:// test,
-# and Debian's poppler-utils for the PDF tests.
+# and Debian's poppler-utils for the PDF tests, and Debian's wrk and time for scripts/bench-e2e.sh.
 # Safe to run again and again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,4 +36,13 @@ if ! command -v pdftotext >/dev/null || ! command -v pdftoppm >/dev/null || ! co
   echo "install-test-deps: installing Debian's poppler-utils" >&2
   $sudo apt-get update
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y poppler-utils
+fi
+
+# wrk (the GET load) and GNU time (/usr/bin/time -v: wall and peak RSS) for scripts/bench-e2e.sh.
+if ! command -v wrk >/dev/null || [ ! -x /usr/bin/time ]; then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "install-test-deps: installing Debian's wrk and time" >&2
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y wrk time
 fi
