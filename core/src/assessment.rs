@@ -77,7 +77,8 @@ impl AssessmentOptions {
 }
 
 /// Runs every stage; `series` (when given) receives the spine model's every output row while it runs;
-/// `progress` receives the completed fraction (0..=1) after each stage.
+/// `progress` receives the completed fraction (0..=1) after each stage. The independent stages run
+/// concurrently unless `options.stages` is [`StageScheduling::Serial`]; the report is the same either way.
 ///
 /// Infallible by design: the inputs are parsed types, and a stage that cannot run for this recording
 /// yields a `null` section and a warning rather than failing the others.
