@@ -100,8 +100,9 @@ pub struct ServeConfig {
     /// Number of worker threads computing assessments (dedicated OS threads, not shared with uploads).
     #[arg(long, env = "SPINEDOSE_WORKERS", default_value_t = 2)]
     pub workers: usize,
-    /// Largest accepted recording upload, in MiB.
-    #[arg(long, env = "SPINEDOSE_MAX_UPLOAD_MB", default_value_t = 512)]
+    /// Largest accepted recording upload, in MiB, counted decompressed for a gzip or zstd body. The
+    /// default holds a working day at 1 kHz as CSV (8 h of `t,x,y,z` rows is about 1 GB).
+    #[arg(long, env = "SPINEDOSE_MAX_UPLOAD_MB", default_value_t = 2048)]
     pub max_upload_mb: u64,
     /// How long a client may take to send a request's headers, in seconds; past it the connection is
     /// closed (a client that opens connections and stalls holds nothing for long).
@@ -176,7 +177,7 @@ impl ServeConfig {
             store: StoreArgs::for_data_dir(data_dir),
             role: Role::All,
             workers: 2,
-            max_upload_mb: 512,
+            max_upload_mb: 2048,
             header_timeout_s: 10.0,
             body_idle_timeout_s: 30.0,
             upload_timeout_s: 900.0,

@@ -88,6 +88,8 @@ const PROBLEM_CODES = {
   invalid_input: { title: "A value is out of range", hint: "Correct the marked field and try again." },
   payload_too_large: { title: "The file is too large for the server", hint: "Split the recording, or ask the administrator to raise the upload limit." },
   unsupported_media_type: { title: "This kind of file is not supported", hint: "Upload CSV, JSON or raw f32 binary." },
+  unsupported_encoding: { title: "This compression is not supported", hint: "Send the file as it is, or compressed with gzip or zstd." },
+  invalid_encoding: { title: "The compressed file is damaged", hint: "It did not decompress: compress it again, or send it uncompressed." },
   idempotency_key_reused: { title: "This upload clashes with an earlier one" },
   queue_full: { title: "The server is busy", hint: "Too many requests at once: wait a moment and try again." },
   // Rows that do not exist (for this key's tenant)

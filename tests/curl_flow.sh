@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole API flow with curl, as the README shows it:
-#   upload a recording → queue an assessment → poll → report → a plot.
+#   upload a recording (plain, then gzip-compressed) → queue an assessment → poll → report → a plot.
 # Usage: tests/curl_flow.sh [FILE]   (env: SPINEDOSE_URL, default http://127.0.0.1:8080;
 #                                     SPINEDOSE_KEY, default the contents of ./data/initial-api-key)
 set -euo pipefail
@@ -10,6 +10,7 @@ KEY="${SPINEDOSE_KEY:-$(cat ./data/initial-api-key)}"
 FILE="${1:-tests/fixtures/seatpad_generic_1000Hz_ms2.csv}"
 AUTH="Authorization: Bearer $KEY"
 first_id() { grep -o '"id":"[^"]*"' | head -n 1 | cut -d '"' -f 4; }
+samples() { grep -o '"samples":[0-9]*' | head -n 1 | cut -d ':' -f 2; }
 
 # 1. Upload the recording (CSV here; JSON and raw f32 work the same with their content types).
 recording=$(curl -sS --fail-with-body -H "$AUTH" -H "Content-Type: text/csv" \
@@ -17,6 +18,15 @@ recording=$(curl -sS --fail-with-body -H "$AUTH" -H "Content-Type: text/csv" \
   "$URL/api/v1/recordings?operator_id=op-17&vehicle_id=loader-3")
 recording_id=$(echo "$recording" | first_id)
 echo "recording $recording_id" >&2
+
+# 1b. The same file gzip-compressed (zstd works the same with `Content-Encoding: zstd`): the server
+# decompresses it as it arrives, the upload limit counting the decompressed bytes.
+gzip -c "$FILE" > "$(basename "$FILE").gz"
+compressed=$(curl -sS --fail-with-body -H "$AUTH" -H "Content-Type: text/csv" -H "Content-Encoding: gzip" \
+  --data-binary @"$(basename "$FILE").gz" "$URL/api/v1/recordings?operator_id=op-17&vehicle_id=loader-3")
+[ "$(echo "$compressed" | samples)" = "$(echo "$recording" | samples)" ] ||
+  { echo "the gzip upload decoded to other samples: $compressed" >&2; exit 1; }
+echo "recording $(echo "$compressed" | first_id) (gzip): $(echo "$compressed" | samples) samples, as the plain one" >&2
 
 # 2. Queue an assessment: 6 h a day, 220 days a year, from age 25 for 30 years, 82 kg.
 assessment=$(curl -sS --fail-with-body -H "$AUTH" -H "Content-Type: application/json" \

@@ -46,6 +46,10 @@ pub enum ProblemCode {
     PayloadTooLarge,
     /// The content type is not accepted here.
     UnsupportedMediaType,
+    /// The `Content-Encoding` is not one the server decompresses (`gzip`, `zstd`, `identity`).
+    UnsupportedEncoding,
+    /// The body is not valid data of its `Content-Encoding` (corrupt or cut short); nothing was stored.
+    InvalidEncoding,
     /// An `Idempotency-Key` was used before with a different request.
     IdempotencyKeyReused,
     /// The job queue is full (see `Retry-After`).
@@ -145,9 +149,8 @@ impl ProblemCode {
             NotFound | UnknownRecording | UnknownAssessment | UnknownSeriesSignal | UnknownPlot
             | UnknownOperator | SectionUnavailable => "not-found",
             MethodNotAllowed => "method-not-allowed",
-            BadRequest | InvalidQuery | MalformedBody | UploadInterrupted | MalformedRequest => {
-                "bad-request"
-            }
+            BadRequest | InvalidQuery | MalformedBody | UploadInterrupted | MalformedRequest
+            | InvalidEncoding => "bad-request",
             UriTooLong => "uri-too-long",
             HeadersTooLarge => "headers-too-large",
             RequestTimeout => "request-timeout",
@@ -156,7 +159,7 @@ impl ProblemCode {
             InvalidBody | InvalidLabel | InvalidInput | DayExceeds24h | InvalidOperator
             | InvalidDayFigures => "validation",
             PayloadTooLarge => "payload-too-large",
-            UnsupportedMediaType => "unsupported-media-type",
+            UnsupportedMediaType | UnsupportedEncoding => "unsupported-media-type",
             IdempotencyKeyReused => "idempotency-key-reused",
             QueueFull => "queue-full",
             RecordingInUse
@@ -308,6 +311,15 @@ pub enum ApiError {
         "unsupported content type {0:?}: send text/csv, application/json, application/octet-stream, audio/wav or multipart/form-data"
     )]
     UnsupportedMediaType(String),
+    #[error(
+        "unsupported Content-Encoding {0:?}: send the body as it is (identity), or compressed with gzip or zstd (one coding)"
+    )]
+    UnsupportedEncoding(String),
+    #[error("the body is not valid {coding} data ({detail}); nothing was stored")]
+    InvalidEncoding {
+        coding: &'static str,
+        detail: String,
+    },
     #[error("this Idempotency-Key was used before with a different request")]
     IdempotencyKeyReused,
     #[error(
@@ -399,9 +411,10 @@ impl ApiError {
         match self {
             Self::Unauthorized => StatusCode::UNAUTHORIZED,
             Self::NotFound(_) => StatusCode::NOT_FOUND,
-            Self::BadRequest { .. } | Self::InvalidQuery { .. } | Self::InvalidJson { .. } => {
-                StatusCode::BAD_REQUEST
-            }
+            Self::BadRequest { .. }
+            | Self::InvalidQuery { .. }
+            | Self::InvalidJson { .. }
+            | Self::InvalidEncoding { .. } => StatusCode::BAD_REQUEST,
             Self::InvalidRecording(e) if e.kind == IngestErrorKind::Io => StatusCode::BAD_REQUEST,
             Self::InvalidBody { .. }
             | Self::InvalidLabel { .. }
@@ -417,7 +430,9 @@ impl ApiError {
             Self::ServerBusy { .. } => StatusCode::SERVICE_UNAVAILABLE,
             Self::UriTooLong { .. } => StatusCode::URI_TOO_LONG,
             Self::HeadersTooLarge { .. } => StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
-            Self::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            Self::UnsupportedMediaType(_) | Self::UnsupportedEncoding(_) => {
+                StatusCode::UNSUPPORTED_MEDIA_TYPE
+            }
             Self::RecordingInUse { .. }
             | Self::RecordingBusy { .. }
             | Self::AssessmentNotDone { .. }
@@ -455,6 +470,8 @@ impl ApiError {
             Self::InvalidRecording(e) => e.kind.into(),
             Self::PayloadTooLarge { .. } => ProblemCode::PayloadTooLarge,
             Self::UnsupportedMediaType(_) => ProblemCode::UnsupportedMediaType,
+            Self::UnsupportedEncoding(_) => ProblemCode::UnsupportedEncoding,
+            Self::InvalidEncoding { .. } => ProblemCode::InvalidEncoding,
             Self::IdempotencyKeyReused => ProblemCode::IdempotencyKeyReused,
             Self::RecordingInUse { .. } => ProblemCode::RecordingInUse,
             Self::RecordingBusy { .. } => ProblemCode::RecordingBusy,
@@ -537,6 +554,13 @@ impl IntoResponse for ApiError {
             && let Ok(v) = HeaderValue::from_str(&s.to_string())
         {
             response.headers_mut().insert(header::RETRY_AFTER, v);
+        }
+        if let Self::UnsupportedEncoding(_) = self {
+            // RFC 9110 §15.5.16: a 415 for a content coding says which codings are accepted.
+            response.headers_mut().insert(
+                header::ACCEPT_ENCODING,
+                HeaderValue::from_static(super::content_encoding::ACCEPTED),
+            );
         }
         if let Self::RequestTimeout { .. } = self {
             // The client may still be sending the body: the connection is not reused.

@@ -7,6 +7,8 @@ pub mod assessments;
 pub mod audit;
 /// Bearer API key authentication and the request's tenant.
 pub mod auth;
+/// `Content-Encoding: gzip | zstd` of an upload, decompressed as a stream under the upload limit.
+pub mod content_encoding;
 /// `Accept: text/csv` negotiation and RFC 4180 cells.
 pub mod csv_body;
 /// `ApiError` and the single place errors become problem+json.

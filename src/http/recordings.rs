@@ -3,6 +3,7 @@
 //! while assessments refer to the recording: their reports would lose their input.
 
 use super::auth::Tenant;
+use super::content_encoding::{self, Coding, Outcome, Stopped};
 use super::error::{ApiError, Missing, Problem, ResultExt};
 use super::query::{ApiQuery, page_limit};
 use super::upload::Feeder;
@@ -209,6 +210,19 @@ fn too_large(ctx: &ApiContext) -> ApiError {
     }
 }
 
+/// A failed read of the body: past the limit or corrupt when decompression stopped it, else `otherwise`
+/// (the client's own failure, as the plain body's).
+fn read_error(ctx: &ApiContext, outcome: &Outcome, otherwise: ApiError) -> ApiError {
+    match outcome.stopped() {
+        Some(Stopped::TooLarge) => too_large(ctx),
+        Some(Stopped::Corrupt { coding, detail }) => ApiError::InvalidEncoding {
+            coding: coding.name(),
+            detail,
+        },
+        None => otherwise,
+    }
+}
+
 /// The largest multipart `metadata` part: three labels of at most 200 characters need far less.
 pub const MAX_METADATA_BYTES: usize = 64 * 1024;
 
@@ -271,11 +285,17 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
 /// `multipart/form-data` with a `file` part and an optional `metadata` JSON part (labels). Decoding options
 /// and labels are query parameters. With `Idempotency-Key`, a repeat of the same request returns the first
 /// result; the same key with a different request is 422.
+///
+/// `Content-Encoding: gzip` or `zstd` (the whole body, multipart included) is decompressed as it arrives;
+/// the upload limit applies to the decompressed bytes, so a body that inflates past it is a 413 however
+/// small it was sent. A corrupt or truncated compressed body is a 400 `invalid_encoding`, another coding a
+/// 415 `unsupported_encoding`; neither stores anything. The idempotency key compares the decompressed body.
 #[utoipa::path(
     post, path = "/api/v1/recordings", tag = "recordings",
     params(
         UploadQuery,
         ("Idempotency-Key" = Option<String>, Header, description = "Makes a retried upload return the first result"),
+        ("Content-Encoding" = Option<String>, Header, description = "`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415"),
     ),
     request_body(description = "The recording file, or multipart with `file` and `metadata`", content(
         (String = "text/csv"), (Object = "application/json"), (Vec<u8> = "application/octet-stream"),
@@ -286,11 +306,12 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
         (status = 201, description = "Stored", body = RecordingSummary,
          headers(("Location" = String, description = "Path of the recording"))),
         (status = 200, description = "A repeat of an idempotent upload", body = RecordingSummary),
-        (status = 400, description = "Bad query parameter or multipart body", body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "Bad query parameter or multipart body, or a compressed body that is corrupt or cut short (`invalid_encoding`)", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 408, description = "The body stalled past the body idle timeout, or the upload took longer than the upload timeout", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Larger than the upload limit, or a `metadata` part over 64 KiB", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "Unsupported content type", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Larger than the upload limit (`payload_too_large`; for a compressed body, once decompressed), or a `metadata` part over 64 KiB", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Unsupported content type (`unsupported_media_type`) or `Content-Encoding` (`unsupported_encoding`, with `Accept-Encoding` listing the accepted ones)", body = Problem, content_type = "application/problem+json",
+         headers(("Accept-Encoding" = String, description = "With `unsupported_encoding`: the codings accepted (`gzip, zstd, identity`)"))),
         (status = 422, description = "The file is not a valid recording (with code, line, column, field), or a label is too long or holds control characters", body = Problem, content_type = "application/problem+json"),
         (status = 429, description = "The tenant has as many uploads in progress as it may (see Retry-After)", body = Problem, content_type = "application/problem+json",
          headers(("Retry-After" = u32, description = "Seconds to wait"))),
@@ -329,6 +350,17 @@ async fn receive(
 ) -> Result<Response, ApiError> {
     let ctx = ctx.clone();
     let limit = ctx.config.max_upload_bytes();
+    let coding = Coding::of(request.headers())?;
+    // The body from here on is the document: the decoder, the hash and the limit see decompressed bytes.
+    let (request, outcome) = match coding {
+        Some(coding) => {
+            let (mut parts, body) = request.into_parts();
+            let (body, outcome) = content_encoding::decompress(body, coding, limit);
+            parts.headers.remove(header::CONTENT_ENCODING);
+            (Request::from_parts(parts, body), outcome)
+        }
+        None => (request, Outcome::default()),
+    };
     let headers = request.headers().clone();
     let content_length =
         header_str(&headers, header::CONTENT_LENGTH).and_then(|v| v.parse::<u64>().ok());
@@ -348,7 +380,8 @@ async fn receive(
     let idempotency_key = header_str(&headers, "idempotency-key").map(str::to_owned);
     let query_string = request.uri().query().unwrap_or("").to_owned();
     let mut labels = q.labels();
-    let mut options = q.ingest_options(content_length)?;
+    // A compressed length says little of the document's (the decoders reserve memory from the hint).
+    let mut options = q.ingest_options(content_length.filter(|_| coding.is_none()))?;
 
     let (decoded, body_sha, metadata_sha) = if mime == "multipart/form-data" {
         let mut multipart =
@@ -362,11 +395,13 @@ async fn receive(
         while let Some(mut field) = multipart
             .next_field()
             .await
-            .map_err(|e| multipart_error(&ctx, e))?
+            .map_err(|e| read_error(&ctx, &outcome, multipart_error(&ctx, e)))?
         {
             match field.name() {
                 Some("metadata") => {
-                    let text = metadata_text(&ctx, &mut field).await?;
+                    let text = metadata_text(&ctx, &mut field)
+                        .await
+                        .map_err(|e| read_error(&ctx, &outcome, e))?;
                     metadata_sha = hex::encode(Sha256::digest(text.as_bytes()));
                     let m: UploadMetadata =
                         serde_json::from_str(&text).map_err(|e| ApiError::InvalidBody {
@@ -390,8 +425,10 @@ async fn receive(
                         options.format = format_for(&part_mime);
                     }
                     let mut feeder = Feeder::start(options.clone(), limit)?;
-                    while let Some(chunk) =
-                        field.chunk().await.map_err(|e| multipart_error(&ctx, e))?
+                    while let Some(chunk) = field
+                        .chunk()
+                        .await
+                        .map_err(|e| read_error(&ctx, &outcome, multipart_error(&ctx, e)))?
                     {
                         if feeder.feed(chunk).await.is_err() {
                             return Err(too_large(&ctx));
@@ -417,8 +454,14 @@ async fn receive(
         let mut feeder = Feeder::start(options.clone(), limit)?;
         let mut stream = request.into_body().into_data_stream();
         while let Some(chunk) = stream.next().await {
-            let chunk = chunk.map_err(|e| ApiError::BadRequest {
-                detail: format!("reading the body: {e}"),
+            let chunk = chunk.map_err(|e| {
+                read_error(
+                    &ctx,
+                    &outcome,
+                    ApiError::BadRequest {
+                        detail: format!("reading the body: {e}"),
+                    },
+                )
             })?;
             if feeder.feed(chunk).await.is_err() {
                 return Err(too_large(&ctx));

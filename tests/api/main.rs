@@ -5,6 +5,7 @@ mod assessments;
 mod assessments_csv;
 mod audit;
 mod auth;
+mod compressed;
 mod curl_flow;
 mod errors;
 mod flow;
