@@ -938,6 +938,11 @@ paths:
         `multipart/form-data` with a `file` part and an optional `metadata` JSON part (labels). Decoding options
         and labels are query parameters. With `Idempotency-Key`, a repeat of the same request returns the first
         result; the same key with a different request is 422.
+
+        `Content-Encoding: gzip` or `zstd` (the whole body, multipart included) is decompressed as it arrives;
+        the upload limit applies to the decompressed bytes, so a body that inflates past it is a 413 however
+        small it was sent. A corrupt or truncated compressed body is a 400 `invalid_encoding`, another coding a
+        415 `unsupported_encoding`; neither stores anything. The idempotency key compares the decompressed body.
       operationId: upload
       parameters:
       - name: format
@@ -1022,6 +1027,14 @@ paths:
           type:
           - string
           - 'null'
+      - name: Content-Encoding
+        in: header
+        description: '`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415'
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
       requestBody:
         description: The recording file, or multipart with `file` and `metadata`
         content:
@@ -1068,7 +1081,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/RecordingSummary'
         '400':
-          description: Bad query parameter or multipart body
+          description: Bad query parameter or multipart body, or a compressed body that is corrupt or cut short (`invalid_encoding`)
           content:
             application/problem+json:
               schema:
@@ -1086,13 +1099,18 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '413':
-          description: Larger than the upload limit, or a `metadata` part over 64 KiB
+          description: Larger than the upload limit (`payload_too_large`; for a compressed body, once decompressed), or a `metadata` part over 64 KiB
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '415':
-          description: Unsupported content type
+          description: Unsupported content type (`unsupported_media_type`) or `Content-Encoding` (`unsupported_encoding`, with `Accept-Encoding` listing the accepted ones)
+          headers:
+            Accept-Encoding:
+              schema:
+                type: string
+              description: 'With `unsupported_encoding`: the codings accepted (`gzip, zstd, identity`)'
           content:
             application/problem+json:
               schema:
@@ -2897,6 +2915,8 @@ components:
       - invalid_input
       - payload_too_large
       - unsupported_media_type
+      - unsupported_encoding
+      - invalid_encoding
       - idempotency_key_reused
       - queue_full
       - invalid_label
