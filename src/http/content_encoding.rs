@@ -80,7 +80,10 @@ pub struct Outcome(Arc<Mutex<Option<Stopped>>>);
 
 impl Outcome {
     pub fn stopped(&self) -> Option<Stopped> {
-        self.0.lock().unwrap_or_else(PoisonError::into_inner).clone()
+        self.0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .clone()
     }
 
     /// The first reason is kept: a limit error travels on through the decoder as a read error.
@@ -106,7 +109,9 @@ pub fn decompress(body: Body, coding: Coding, limit_bytes: usize) -> (Body, Outc
                 received = received.saturating_add(chunk.len());
                 if received > limit_bytes {
                     outcome.set(Stopped::TooLarge);
-                    return Err(io::Error::other("the compressed body exceeds the upload limit"));
+                    return Err(io::Error::other(
+                        "the compressed body exceeds the upload limit",
+                    ));
                 }
                 Ok(chunk)
             }

@@ -103,9 +103,7 @@ fn numbers(v: &serde_json::Value, path: String, out: &mut Vec<(String, f64)>) {
 #[tokio::test]
 async fn gzip_and_zstd_uploads_decode_and_assess_as_the_plain_one() {
     let app = spawn_app().await;
-    let plain = app
-        .upload(FIXTURE, "text/csv", "?operator_id=op-17")
-        .await;
+    let plain = app.upload(FIXTURE, "text/csv", "?operator_id=op-17").await;
     assert_eq!(plain.status(), 201);
     let plain: serde_json::Value = plain.json().await.unwrap();
     // The fixture: 1 kHz, 69 030 bytes of `t,x,y,z` rows.
@@ -139,7 +137,11 @@ async fn gzip_and_zstd_uploads_decode_and_assess_as_the_plain_one() {
         let status = r.status();
         let summary: serde_json::Value = r.json().await.unwrap();
         assert_eq!(status, 201, "{encoding}: {summary}");
-        assert_eq!(figures(summary.clone()), figures(plain.clone()), "{encoding}");
+        assert_eq!(
+            figures(summary.clone()),
+            figures(plain.clone()),
+            "{encoding}"
+        );
         encoded.push((encoding, summary["id"].as_str().unwrap().to_owned()));
     }
 
@@ -238,7 +240,10 @@ async fn a_body_that_inflates_past_the_limit_is_413_and_stores_nothing() {
     let rows = |n: usize| {
         let mut csv = String::from("time_s,ax_m_s2,ay_m_s2,az_m_s2\n");
         for k in 0..n {
-            csv.push_str(&format!("{:.3},0.010000,0.020000,9.810000\n", k as f64 / 1000.0));
+            csv.push_str(&format!(
+                "{:.3},0.010000,0.020000,9.810000\n",
+                k as f64 / 1000.0
+            ));
         }
         csv
     };
@@ -277,7 +282,11 @@ async fn corrupt_compressed_data_is_400_invalid_encoding_and_stores_nothing() {
         ("gzip", "a wrong CRC", bad_crc),
         ("gzip", "cut short", gz[..gz.len() / 2].to_vec()),
         ("gzip", "not gzip at all", FIXTURE.as_bytes().to_vec()),
-        ("gzip", "trailing garbage", [gz.as_slice(), b"garbage"].concat()),
+        (
+            "gzip",
+            "trailing garbage",
+            [gz.as_slice(), b"garbage"].concat(),
+        ),
         ("zstd", "not zstd at all", gz.clone()),
         ("zstd", "cut short", {
             let zs = zstd(FIXTURE.as_bytes());
