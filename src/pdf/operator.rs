@@ -230,8 +230,8 @@ fn days_section(flow: &mut Flow, days: &[DayView]) {
         return;
     }
     let columns = [
-        col("Date", 1.5, Align::Left),
-        col("Activities", 1.0, Align::Right),
+        col("Date", 1.4, Align::Left),
+        col("Activities", 1.3, Align::Right),
         col("Hours", 0.9, Align::Right),
         col("A(8) m/s²", 1.4, Align::Right),
         col("VDV m/s^1.75", 1.5, Align::Right),
@@ -271,31 +271,47 @@ fn activities_section(flow: &mut Flow, days: &[DayView]) {
     }
     flow.heading("Activities");
     let columns = [
-        col("Date", 1.4, Align::Left),
-        col("Activity", 2.2, Align::Left),
-        col("Assessment", 2.6, Align::Left),
-        col("Hours", 0.8, Align::Right),
-        col("A(8) m/s²", 1.1, Align::Right),
-        col("VDV m/s^1.75", 1.3, Align::Right),
-        col("S_ed MPa", 1.0, Align::Right),
+        col("Date", 1.5, Align::Left),
+        col("Activity", 2.6, Align::Left),
+        col("Ref.", 0.7, Align::Right),
+        col("Hours", 0.9, Align::Right),
+        col("A(8) m/s²", 1.3, Align::Right),
+        col("VDV m/s^1.75", 1.5, Align::Right),
+        col("S_ed MPa", 1.1, Align::Right),
     ];
-    let rows = days
+    let activities: Vec<_> = days
         .iter()
-        .flat_map(|d| {
-            d.activities.iter().map(|a| {
-                vec![
-                    Cell::from(d.date.as_str()),
-                    Cell::from(or_dash(&a.activity)),
-                    Cell::from(a.assessment_id.to_string()),
-                    Cell::from(num(a.duration_h)),
-                    Cell::from(opt(a.a8_ms2)),
-                    Cell::from(opt(a.vdv_ms175)),
-                    Cell::from(opt(a.s_ed_mpa)),
-                ]
-            })
+        .flat_map(|d| d.activities.iter().map(move |a| (d.date.as_str(), a)))
+        .collect();
+    let rows = activities
+        .iter()
+        .enumerate()
+        .map(|(i, (date, a))| {
+            vec![
+                Cell::from(*date),
+                Cell::from(or_dash(&a.activity)),
+                Cell::from(int((i + 1) as f64)),
+                Cell::from(num(a.duration_h)),
+                Cell::from(opt(a.a8_ms2)),
+                Cell::from(opt(a.vdv_ms175)),
+                Cell::from(opt(a.s_ed_mpa)),
+            ]
         })
         .collect();
     flow.table(&columns, rows);
+    // The ids are too long for a column: listed under the table, each whole on its line.
+    flow.paragraph("Assessments and recordings by reference:", Style::LABEL);
+    for (i, (_, a)) in activities.iter().enumerate() {
+        flow.bullet(
+            &format!(
+                "{}: assessment {}, recording {}",
+                i + 1,
+                a.assessment_id,
+                a.recording_id
+            ),
+            Style::SMALL,
+        );
+    }
 }
 
 fn working_life_section(

@@ -53,11 +53,12 @@ async fn the_assessment_pdf_holds_every_headline_figure_and_renders_every_page()
         for label in ["op-17", "loader-3", "2026-12-01T08:00:00Z", rec.as_str()] {
             assert!(text.contains(label), "{label} not in the PDF");
         }
-        // The content hash is the uploaded file's, as the recording summary states it.
+        // The content hash is the uploaded file's, as the recording summary states it (a 64-digit
+        // hash may wrap: compared without the spaces a line break leaves).
         let sha = hex::encode(Sha256::digest(FIXTURE.as_bytes()));
         assert!(
-            text.contains(&sha),
-            "the file's SHA-256 {sha} not in the PDF"
+            text.replace(' ', "").contains(&sha),
+            "the file's SHA-256 {sha} not in the PDF: {text}"
         );
         if query.is_empty() {
             let pages = dir.path().join("pages");
@@ -187,6 +188,8 @@ async fn the_operator_pdf_holds_the_days_activities_and_working_life_of_the_api(
             want.push(a["activity"].as_str().unwrap().to_owned());
             want.push(a["assessment_id"].as_str().unwrap().to_owned());
             want.push(num(f(&a["a8_ms2"])));
+            want.push(num(f(&a["vdv_ms175"])));
+            want.push(num(f(&a["s_ed_mpa"])));
         }
     }
     for year in life["years"].as_array().unwrap() {
