@@ -14,7 +14,7 @@ paths:
       description: |-
         With `Accept: text/csv`, one row per assessment with its headline figures (the columns below), and the
         next page's address in a `Link: <…>; rel="next"` header.
-      operationId: list
+      operationId: list_assessments
       parameters:
       - name: status
         in: query
@@ -95,7 +95,7 @@ paths:
         With `Idempotency-Key`, a retry with the same recording and request (defaults filled in) returns the
         first assessment and queues nothing (`Idempotent-Replayed: true`); the same key with another request
         is a 422 `idempotency_key_reused`.
-      operationId: create
+      operationId: create_assessment
       parameters:
       - name: Idempotency-Key
         in: header
@@ -176,7 +176,7 @@ paths:
       tags:
       - assessments
       summary: Status, progress and (when done) the report of an assessment.
-      operationId: get
+      operationId: get_assessment
       parameters:
       - name: id
         in: path
@@ -213,7 +213,7 @@ paths:
         An SVG plot of a done assessment: `seat_acceleration`, `l5s1_force`, `seat_force`, `r_by_year`
         (ISO 2631-5:2004, with the R bands 0.8 and 1.2), `r_by_year_2018` (with the R of 10 / 50 / 90 % injury
         probability for the subject's sex), `irf_curve` (with the 30 % line).
-      operationId: plot
+      operationId: assessment_plot
       parameters:
       - name: id
         in: path
@@ -285,7 +285,7 @@ paths:
           content:
             application/pdf:
               schema:
-                type: string
+                $ref: '#/components/schemas/FileBytes'
         '400':
           description: '`paper` is neither a4 nor letter'
           content:
@@ -319,7 +319,7 @@ paths:
       summary: |-
         A model time series of a done assessment (`seat_z`, `pelvis_z`, `lower_torso_z`, `upper_torso_z`,
         `head_neck_z`, `seat_force`, `l5s1_force`).
-      operationId: series
+      operationId: assessment_series
       parameters:
       - name: id
         in: path
@@ -938,7 +938,7 @@ paths:
         `multipart/form-data` with a `file` part and an optional `metadata` JSON part (labels). Decoding options
         and labels are query parameters. With `Idempotency-Key`, a repeat of the same request returns the first
         result; the same key with a different request is 422.
-      operationId: upload
+      operationId: upload_recording
       parameters:
       - name: format
         in: query
@@ -1030,24 +1030,16 @@ paths:
               type: object
           application/octet-stream:
             schema:
-              type: array
-              items:
-                type: integer
-                format: int32
-                minimum: 0
+              $ref: '#/components/schemas/FileBytes'
           audio/wav:
             schema:
-              type: array
-              items:
-                type: integer
-                format: int32
-                minimum: 0
+              $ref: '#/components/schemas/FileBytes'
           multipart/form-data:
             schema:
-              type: object
+              $ref: '#/components/schemas/UploadForm'
           text/csv:
             schema:
-              type: string
+              $ref: '#/components/schemas/FileBytes'
         required: true
       responses:
         '200':
@@ -1848,6 +1840,12 @@ components:
         min:
           type: number
           format: double
+    FileBytes:
+      type: string
+      format: binary
+      description: |-
+        A raw upload body in the OpenAPI document: the file's bytes (a generated client sends a file, not text
+        or a list of numbers).
     ForceSummary:
       type: object
       description: Extremes of a total force over the record.
@@ -3314,6 +3312,45 @@ components:
       - m/s2
       - g
       - mg
+    UploadForm:
+      type: object
+      description: The multipart upload in the OpenAPI document; the handler reads the parts as they stream, never this.
+      required:
+      - file
+      properties:
+        file:
+          type: string
+          format: binary
+          description: The recording; its part's content type or file name tells the format, as for a raw body.
+        metadata:
+          oneOf:
+          - $ref: '#/components/schemas/UploadMetadata'
+            description: Labels as JSON; a query parameter is overridden by the same label here.
+          - type: 'null'
+    UploadMetadata:
+      type: object
+      description: Labels sent as the multipart `metadata` part.
+      properties:
+        measured_at:
+          type:
+          - string
+          - 'null'
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
+        operator_id:
+          type:
+          - string
+          - 'null'
+          maxLength: 200
+          minLength: 1
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
+        vehicle_id:
+          type:
+          - string
+          - 'null'
+          maxLength: 200
+          pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
+      additionalProperties: false
     Warning:
       type: object
       description: |-

@@ -150,7 +150,7 @@ fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
 /// first assessment and queues nothing (`Idempotent-Replayed: true`); the same key with another request
 /// is a 422 `idempotency_key_reused`.
 #[utoipa::path(
-    post, path = "/api/v1/assessments", tag = "assessments",
+    post, path = "/api/v1/assessments", tag = "assessments", operation_id = "create_assessment",
     request_body = NewAssessment,
     params(("Idempotency-Key" = Option<String>, Header, description = "Makes a retried submission return the first assessment (1–255 visible ASCII characters)")),
     responses(
@@ -229,7 +229,7 @@ pub async fn create(
 
 /// Status, progress and (when done) the report of an assessment.
 #[utoipa::path(
-    get, path = "/api/v1/assessments/{id}", tag = "assessments",
+    get, path = "/api/v1/assessments/{id}", tag = "assessments", operation_id = "get_assessment",
     params(("id" = String, Path, description = "Assessment id")),
     responses(
         (status = 200, description = "The assessment", body = AssessmentView),
@@ -326,7 +326,7 @@ fn csv_row(row: &AssessmentRow) -> Result<Vec<String>, ApiError> {
 /// With `Accept: text/csv`, one row per assessment with its headline figures (the columns below), and the
 /// next page's address in a `Link: <…>; rel="next"` header.
 #[utoipa::path(
-    get, path = "/api/v1/assessments", tag = "assessments",
+    get, path = "/api/v1/assessments", tag = "assessments", operation_id = "list_assessments",
     params(ListAssessmentsQuery),
     responses(
         (status = 200, description = "One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model's maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%).", content(
@@ -456,7 +456,7 @@ pub async fn load_series(
 /// A model time series of a done assessment (`seat_z`, `pelvis_z`, `lower_torso_z`, `upper_torso_z`,
 /// `head_neck_z`, `seat_force`, `l5s1_force`).
 #[utoipa::path(
-    get, path = "/api/v1/assessments/{id}/series/{signal}", tag = "assessments",
+    get, path = "/api/v1/assessments/{id}/series/{signal}", tag = "assessments", operation_id = "assessment_series",
     params(("id" = String, Path), ("signal" = String, Path, description = "Signal name"), SeriesQuery),
     responses(
         (status = 200, description = "The decimated signal", body = SeriesView),

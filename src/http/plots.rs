@@ -26,7 +26,7 @@ impl From<PlotError> for ApiError {
 /// (ISO 2631-5:2004, with the R bands 0.8 and 1.2), `r_by_year_2018` (with the R of 10 / 50 / 90 % injury
 /// probability for the subject's sex), `irf_curve` (with the 30 % line).
 #[utoipa::path(
-    get, path = "/api/v1/assessments/{id}/plots/{name}", tag = "assessments",
+    get, path = "/api/v1/assessments/{id}/plots/{name}", tag = "assessments", operation_id = "assessment_plot",
     params(("id" = String, Path), ("name" = String, Path, description = "Plot name with `.svg`, e.g. `r_by_year.svg`")),
     responses(
         (status = 200, description = "SVG image", body = String, content_type = "image/svg+xml"),

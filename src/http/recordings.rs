@@ -192,6 +192,26 @@ pub struct UploadMetadata {
     pub measured_at: Option<String>,
 }
 
+/// A file's bytes, unchanged.
+// In the OpenAPI document only: a generated client then takes a file for a raw body, not text or a list of
+// numbers.
+#[derive(ToSchema)]
+#[schema(value_type = String, format = Binary)]
+pub struct FileBytes(#[allow(dead_code)] Vec<u8>);
+
+/// A multipart upload: the file and, optionally, its labels.
+// In the OpenAPI document only: the handler reads the parts as they stream.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct UploadForm {
+    /// The recording; its part's content type or file name tells the format, as for a raw body.
+    #[schema(value_type = String, format = Binary)]
+    file: Vec<u8>,
+    /// Labels as JSON; a label here overrides the same query parameter.
+    #[schema(nullable = false)]
+    metadata: Option<UploadMetadata>,
+}
+
 fn format_for(content_type: &str) -> Option<Format> {
     match content_type {
         "text/csv" | "text/plain" | "text/tab-separated-values" => Some(Format::Csv),
@@ -272,15 +292,15 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
 /// and labels are query parameters. With `Idempotency-Key`, a repeat of the same request returns the first
 /// result; the same key with a different request is 422.
 #[utoipa::path(
-    post, path = "/api/v1/recordings", tag = "recordings",
+    post, path = "/api/v1/recordings", tag = "recordings", operation_id = "upload_recording",
     params(
         UploadQuery,
         ("Idempotency-Key" = Option<String>, Header, description = "Makes a retried upload return the first result"),
     ),
     request_body(description = "The recording file, or multipart with `file` and `metadata`", content(
-        (String = "text/csv"), (Object = "application/json"), (Vec<u8> = "application/octet-stream"),
-        (Vec<u8> = "audio/wav"),
-        (Object = "multipart/form-data"),
+        (FileBytes = "text/csv"), (Object = "application/json"), (FileBytes = "application/octet-stream"),
+        (FileBytes = "audio/wav"),
+        (UploadForm = "multipart/form-data"),
     )),
     responses(
         (status = 201, description = "Stored", body = RecordingSummary,

@@ -57,7 +57,7 @@ pub(crate) fn pdf_response(bytes: Vec<u8>, filename: &str) -> Response {
     get, path = "/api/v1/assessments/{id}/report.pdf", tag = "assessments", operation_id = "assessment_report_pdf",
     params(("id" = String, Path, description = "Assessment id"), PaperQuery),
     responses(
-        (status = 200, description = "The report (a PDF document)", body = String, content_type = "application/pdf"),
+        (status = 200, description = "The report (a PDF document)", body = super::recordings::FileBytes, content_type = "application/pdf"),
         (status = 400, description = "`paper` is neither a4 nor letter", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such assessment for this tenant", body = Problem, content_type = "application/problem+json"),

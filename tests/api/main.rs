@@ -16,6 +16,7 @@ mod operators;
 mod pdf;
 #[path = "../support/pg.rs"]
 mod pg;
+mod python_client;
 mod recordings;
 mod reports;
 mod stall;
