@@ -1,5 +1,6 @@
 """The API flow through the Python client generated from openapi.yaml (scripts/python-client.sh):
-upload a recording -> queue an assessment -> poll -> the report, the recording list, and a 404 problem.
+upload a recording -> queue an assessment -> poll -> the report, a plot and the PDF, the recording list,
+and a 404 problem.
 
 Only the generated client's functions and models talk to the server, except one plain-HTTP read of the
 same assessment (urllib) that the client's figures are checked against. Prints the figures as JSON.
@@ -20,7 +21,12 @@ import uuid
 from pathlib import Path
 
 from spinedose_client import AuthenticatedClient
-from spinedose_client.api.assessments import create_assessment, get_assessment
+from spinedose_client.api.assessments import (
+    assessment_plot,
+    assessment_report_pdf,
+    create_assessment,
+    get_assessment,
+)
 from spinedose_client.api.recordings import list_recordings, upload_recording
 from spinedose_client.models import (
     AssessmentView,
@@ -123,7 +129,13 @@ def main() -> None:
         check(isinstance(value, float) and value > 0.0, f"{name} = {value!r}")
         check(close(value, expected[name]), f"{name}: client {value!r}, plain HTTP {expected[name]!r}")
 
-    # 5. The recording is in the list.
+    # A plot is SVG text, the PDF a file.
+    svg = assessment_plot.sync(str(assessment_id), "r_by_year.svg", client=client)
+    check(isinstance(svg, str) and svg.startswith("<svg"), f"plot: {str(svg)[:80]!r}")
+    pdf = assessment_report_pdf.sync(str(assessment_id), client=client)
+    check(isinstance(pdf, File) and pdf.payload.read(5) == b"%PDF-", f"pdf: {pdf}")
+
+    # 5. The recordings are in the list.
     page = list_recordings.sync(client=client, operator_id="op-17")
     check(isinstance(page, PageRecordingSummary), f"list parsed as {type(page)}")
     listed = [r.id for r in page.items]
