@@ -1843,9 +1843,7 @@ components:
     FileBytes:
       type: string
       format: binary
-      description: |-
-        A raw upload body in the OpenAPI document: the file's bytes (a generated client sends a file, not text
-        or a list of numbers).
+      description: A file's bytes, unchanged.
     ForceSummary:
       type: object
       description: Extremes of a total force over the record.
@@ -3314,7 +3312,7 @@ components:
       - mg
     UploadForm:
       type: object
-      description: The multipart upload in the OpenAPI document; the handler reads the parts as they stream, never this.
+      description: 'A multipart upload: the file and, optionally, its labels.'
       required:
       - file
       properties:
@@ -3323,10 +3321,8 @@ components:
           format: binary
           description: The recording; its part's content type or file name tells the format, as for a raw body.
         metadata:
-          oneOf:
-          - $ref: '#/components/schemas/UploadMetadata'
-            description: Labels as JSON; a query parameter is overridden by the same label here.
-          - type: 'null'
+          $ref: '#/components/schemas/UploadMetadata'
+          description: Labels as JSON; a label here overrides the same query parameter.
     UploadMetadata:
       type: object
       description: Labels sent as the multipart `metadata` part.
