@@ -26,7 +26,10 @@ async fn a_generated_python_client_runs_the_flow() {
         String::from_utf8_lossy(&generated.stdout),
         String::from_utf8_lossy(&generated.stderr)
     );
-    assert!(generated.status.success(), "python-client.sh failed:\n{output}");
+    assert!(
+        generated.status.success(),
+        "python-client.sh failed:\n{output}"
+    );
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
@@ -53,7 +56,10 @@ async fn a_generated_python_client_runs_the_flow() {
         .await
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "python_client_flow.py failed: {stderr}");
+    assert!(
+        out.status.success(),
+        "python_client_flow.py failed: {stderr}"
+    );
     let figures: serde_json::Value =
         serde_json::from_slice(&out.stdout).expect("the script prints its figures");
     // The script compared them with plain HTTP itself; again here, so a script comparing nothing fails.
