@@ -101,10 +101,7 @@ fn operator_section(flow: &mut Flow, doc: &OperatorDocument) {
 }
 
 /// The day of the largest `value`, if any day has one.
-fn highest<'a>(
-    days: &'a [DayView],
-    value: impl Fn(&DayView) -> Option<f64>,
-) -> Option<(&'a str, f64)> {
+fn highest(days: &[DayView], value: impl Fn(&DayView) -> Option<f64>) -> Option<(&str, f64)> {
     days.iter()
         .filter_map(|d| value(d).map(|v| (d.date.as_str(), v)))
         .fold(None, |best, (date, v)| match best {
