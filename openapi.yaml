@@ -1114,9 +1114,9 @@ paths:
         description: '`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415'
         required: false
         schema:
-          type:
-          - string
-          - 'null'
+          oneOf:
+          - $ref: '#/components/schemas/UploadCoding'
+          - type: 'null'
       requestBody:
         description: The recording file, or multipart with `file` and `metadata`
         content:
@@ -3430,6 +3430,14 @@ components:
       - m/s2
       - g
       - mg
+    UploadCoding:
+      type: string
+      description: The `Content-Encoding` values an upload may carry (matched case-blind); any other value is a 415.
+      enum:
+      - gzip
+      - x-gzip
+      - zstd
+      - identity
     UploadForm:
       type: object
       description: 'A multipart upload: the file and, optionally, its labels.'

@@ -26,6 +26,18 @@ const CHUNK_BYTES: usize = 64 * 1024;
 /// The longest coding name a problem repeats (the header itself may be 32 KiB).
 const MAX_NAME_CHARS: usize = 64;
 
+/// The `Content-Encoding` values an upload may carry (matched case-blind); any other value is a 415.
+#[derive(serde::Serialize, utoipa::ToSchema)]
+#[serde(rename_all = "lowercase")]
+#[allow(dead_code)]
+pub enum UploadCoding {
+    Gzip,
+    #[serde(rename = "x-gzip")]
+    XGzip,
+    Zstd,
+    Identity,
+}
+
 /// The compression of an upload (none is the `identity` coding).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Coding {

@@ -17,6 +17,8 @@ use utoipa_axum::routes;
         description = "Lower-back risk of seat shock and vibration: ISO 2631-5 (S_ed, R), ISO 2631-1 / EU 2002/44/EC (a_w, VDV, A(8)), a 4-body spine model and the Ayari injury risk factor. Errors are RFC 9457 problem+json.",
         license(name = "MIT OR Apache-2.0"),
     ),
+    // A header parameter's schema is not collected from the routes as bodies are.
+    components(schemas(super::content_encoding::UploadCoding)),
     modifiers(&BearerAuth),
     tags(
         (name = "recordings", description = "Seat acceleration recordings"),
