@@ -1114,9 +1114,7 @@ paths:
         description: '`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415'
         required: false
         schema:
-          oneOf:
-          - $ref: '#/components/schemas/UploadCoding'
-          - type: 'null'
+          $ref: '#/components/schemas/UploadCoding'
       requestBody:
         description: The recording file, or multipart with `file` and `metadata`
         content:

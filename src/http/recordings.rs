@@ -325,7 +325,7 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
     params(
         UploadQuery,
         ("Idempotency-Key" = Option<String>, Header, description = "Makes a retried upload return the first result"),
-        ("Content-Encoding" = Option<content_encoding::UploadCoding>, Header, description = "`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415"),
+        ("Content-Encoding" = Option<content_encoding::UploadCoding>, Header, nullable = false, description = "`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415"),
     ),
     request_body(description = "The recording file, or multipart with `file` and `metadata`", content(
         (FileBytes = "text/csv"), (Object = "application/json"), (FileBytes = "application/octet-stream"),
