@@ -53,8 +53,9 @@ pub struct AnalyzeArgs {
     /// Required for integer PCM WAV; float WAV is in --units (m/s² by default) without it.
     #[arg(long, value_name = "S[,S...]", value_delimiter = ',')]
     pub scale_ms2_per_unit: Vec<f64>,
-    /// What each WAV channel holds, in the file's order: x, y, z (or seat_x, seat_y, seat_z) each once,
-    /// floor_x … head_z, or - for an unused channel (`z,x,y`, `-,x,y,z`). Default: channels 1–3 are x, y, z.
+    /// What each WAV or raw channel holds, in the file's order: x, y, z (or seat_x, seat_y, seat_z) each
+    /// once, the floor and head channels floor_x … head_z, or - for an unused channel (`z,x,y`, `-,x,y,z`,
+    /// `x,y,z,floor_z,head_z`). Default: channels 1–3 are x, y, z.
     #[arg(long, value_name = "NAME[,NAME...]")]
     pub channels: Option<WavChannels>,
     /// Map source axes to ISO basicentric axes (x fore-aft, y lateral, z up), with sign flips.
@@ -122,6 +123,10 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "a4|letter", default_value = "a4",
           value_parser = named::<Paper>(Paper::NAMES))]
     pub paper: Paper,
+    /// Fit the spine model's stiffness and damping to the measured head channel (head_z) and report the
+    /// model's figures with the fitted model beside the default ones (`model_fit`).
+    #[arg(long)]
+    pub fit_model: bool,
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
@@ -149,18 +154,20 @@ impl AnalyzeArgs {
                 seat_contact: Some(self.seat_contact),
                 mass_scaling: Some(self.mass_scaling),
                 limits: Some(self.limits),
+                fit_model: self.fit_model.then_some(true),
             },
+            what_if: None,
         }
     }
 }
 
 /// A failure with the exit code it deserves.
-struct Failure {
-    code: u8,
-    message: String,
+pub(crate) struct Failure {
+    pub code: u8,
+    pub message: String,
 }
 
-fn usage(message: String) -> Failure {
+pub(crate) fn usage(message: String) -> Failure {
     Failure { code: 2, message }
 }
 
@@ -178,7 +185,75 @@ pub fn run(args: AnalyzeArgs) -> ExitCode {
     }
 }
 
+/// The file decoded and the options parsed, as `analyze` and `what-if` both start.
+pub(crate) struct Prepared {
+    pub name: String,
+    pub options: spinedose_core::assessment::AssessmentOptions,
+    pub decoded: spinedose_core::ingest::Decoded,
+    /// The file's SHA-256 when `--pdf` asked for it (empty otherwise).
+    pub sha256: String,
+}
+
 fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
+    let Prepared {
+        name,
+        options,
+        decoded,
+        sha256,
+    } = prepare(args)?;
+    let source = decoded.source.clone();
+
+    let mut csv = match &args.series {
+        Some(path) => Some(
+            CsvSink::create(path, decoded.recording.rate().hz())
+                .map_err(|e| io_failure(format!("{}: cannot write series: {e}", path.display())))?,
+        ),
+        None => None,
+    };
+    // The PDF's plots: the model series decimated exactly as the service stores them.
+    let mut kept = args.pdf.as_ref().map(|_| {
+        DecimatingSink::new(
+            decoded.recording.len(),
+            decoded.recording.rate().hz(),
+            pipeline::STORED_SERIES_POINTS,
+        )
+    });
+    let mut tee = Tee {
+        csv: csv.as_mut(),
+        kept: kept.as_mut(),
+    };
+    let any_sink = tee.csv.is_some() || tee.kept.is_some();
+    let report = pipeline::assess(
+        decoded.recording,
+        decoded.source.warnings,
+        &options,
+        any_sink.then_some(&mut tee as &mut (dyn SeriesSink + Send)),
+        &mut |_| {},
+    );
+    if let (Some(path), Some(csv)) = (&args.series, csv) {
+        csv.finish()
+            .map_err(|e| io_failure(format!("{}: cannot write series: {e}", path.display())))?;
+    }
+    if let (Some(path), Some(kept)) = (&args.pdf, kept) {
+        write_pdf(path, args, &name, &source, sha256, &report, &options, kept)?;
+    }
+    print_json(&report, args.pretty)
+}
+
+/// A report as the CLI prints it.
+pub(crate) fn print_json<T: serde::Serialize>(value: &T, pretty: bool) -> Result<(), Failure> {
+    let json = if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    }
+    .map_err(|e| io_failure(format!("cannot encode the report: {e}")))?;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{json}").map_err(|e| io_failure(format!("cannot write the report: {e}")))
+}
+
+/// Decodes the file and parses the options (exit 2 on anything the user wrote wrong).
+pub(crate) fn prepare(args: &AnalyzeArgs) -> Result<Prepared, Failure> {
     let name = args.file.display().to_string();
     let mut options = args
         .assessment_input()
@@ -228,50 +303,12 @@ fn analyze(args: &AnalyzeArgs) -> Result<(), Failure> {
         decode(&mut file)
     }
     .map_err(|e| usage(format!("{name}: {e}")))?;
-    let source = decoded.source.clone();
-
-    let mut csv = match &args.series {
-        Some(path) => Some(
-            CsvSink::create(path, decoded.recording.rate().hz())
-                .map_err(|e| io_failure(format!("{}: cannot write series: {e}", path.display())))?,
-        ),
-        None => None,
-    };
-    // The PDF's plots: the model series decimated exactly as the service stores them.
-    let mut kept = args.pdf.as_ref().map(|_| {
-        DecimatingSink::new(
-            decoded.recording.len(),
-            decoded.recording.rate().hz(),
-            pipeline::STORED_SERIES_POINTS,
-        )
-    });
-    let mut tee = Tee {
-        csv: csv.as_mut(),
-        kept: kept.as_mut(),
-    };
-    let any_sink = tee.csv.is_some() || tee.kept.is_some();
-    let report = pipeline::assess(
-        decoded.recording,
-        decoded.source.warnings,
-        &options,
-        any_sink.then_some(&mut tee as &mut (dyn SeriesSink + Send)),
-        &mut |_| {},
-    );
-    if let (Some(path), Some(csv)) = (&args.series, csv) {
-        csv.finish()
-            .map_err(|e| io_failure(format!("{}: cannot write series: {e}", path.display())))?;
-    }
-    if let (Some(path), Some(kept)) = (&args.pdf, kept) {
-        write_pdf(path, args, &name, &source, sha256, &report, &options, kept)?;
-    }
-    let json = if args.pretty {
-        serde_json::to_string_pretty(&report)
-    } else {
-        serde_json::to_string(&report)
-    }
-    .map_err(|e| io_failure(format!("cannot encode the report: {e}")))?;
-    let mut out = std::io::stdout().lock();
-    writeln!(out, "{json}").map_err(|e| io_failure(format!("cannot write the report: {e}")))
+    Ok(Prepared {
+        name,
+        options,
+        decoded,
+        sha256,
+    })
 }
 
 /// The CLI's spelling of a request field: `age_start_years` → `age-start`.

@@ -45,3 +45,5 @@ pub mod tenant_limits;
 pub mod timestamp;
 /// Webhooks: the event types, Standard Webhooks signing, the target (SSRF) check, the delivery loop.
 pub mod webhooks;
+/// `spinedose what-if FILE`: the recording as measured and under a scenario, compared.
+pub mod what_if_cli;

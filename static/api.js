@@ -129,6 +129,11 @@ export async function createAssessment(body) {
   return (await request("POST", `${BASE}/assessments`, { json: body })).json();
 }
 
+/** `POST /api/v1/assessments/{id}/what-if` with one scenario → the queued what-if assessment (202). */
+export async function createWhatIf(id, scenario) {
+  return (await request("POST", `${BASE}/assessments/${encodeURIComponent(id)}/what-if`, { json: scenario })).json();
+}
+
 /** `GET /api/v1/assessments/{id}` → status, progress and, when done, the report. */
 export async function getAssessment(id, signal) {
   return (await request("GET", `${BASE}/assessments/${encodeURIComponent(id)}`, { signal })).json();

@@ -2,6 +2,7 @@
 // ES modules, no build step, nothing fetched from outside this server.
 
 import { apiKey } from "./api.js";
+import { setupWhatIf } from "./channels.js";
 import { $ } from "./dom.js";
 import { setupFleet } from "./fleet.js";
 import { setupList } from "./list.js";
@@ -78,6 +79,12 @@ function route() {
 setupSignIn(() => {
   signInMessage("");
   route();
+});
+setupWhatIf({
+  onQueued: (id) => {
+    location.hash = `#/assessments/${encodeURIComponent(id)}`;
+  },
+  onUnauthorized: unauthorized,
 });
 setupNewAssessment({
   onDone: (id) => {

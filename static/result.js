@@ -1,6 +1,7 @@
 // One assessment: headline cards coloured by class, the server's SVG plots, per-axis tables.
 
 import { fetchPlot, getRecording } from "./api.js";
+import { CHANNEL_PLOTS, renderChannelParts } from "./channels.js";
 import { $, h, showProblem } from "./dom.js";
 import { dateTime, explainProblem, int, num, progressFraction, riskClass, sentence, statusLabel } from "./format.js";
 import { followAssessment } from "./follow.js";
@@ -273,12 +274,13 @@ function renderWarnings(report) {
 // Object URLs of the current plots, released when the next assessment is shown.
 const plotUrls = [];
 
-async function renderPlots(id, signal, onUnauthorized) {
+async function renderPlots(id, report, signal, onUnauthorized) {
   const container = $("#plots");
   container.replaceChildren();
   for (const url of plotUrls.splice(0)) URL.revokeObjectURL(url);
+  const plots = [...PLOTS, ...CHANNEL_PLOTS.filter((p) => report[p.needs])];
   await Promise.all(
-    PLOTS.map(async (plot) => {
+    plots.map(async (plot) => {
       const body = h("div", { class: "plot-body", "aria-busy": "true" }, h("p", { class: "hint" }, "Loading…"));
       const caption = h("figcaption", {}, h("span", {}, plot.caption));
       const figure = h("figure", { class: "card plot", dataset: { plot: plot.name } }, body, caption);
@@ -382,13 +384,14 @@ export async function showResult(id, { onUnauthorized }) {
   renderTables(report);
   renderInputs(report);
   renderOptions(assessment, report);
+  renderChannelParts(assessment, report);
   if (rawUrl) URL.revokeObjectURL(rawUrl);
   rawUrl = URL.createObjectURL(new Blob([JSON.stringify(assessment, null, 2)], { type: "application/json" }));
   const raw = $("#raw-json");
   raw.href = rawUrl;
   raw.download = `assessment-${id}.json`;
   body.hidden = false;
-  await renderPlots(id, signal, onUnauthorized);
+  await renderPlots(id, report, signal, onUnauthorized);
   document.body.dataset.resultReady = id;
 }
 

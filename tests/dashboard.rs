@@ -2,7 +2,8 @@
 //! directory, then runs `tests/browser/dashboard.mjs` (Debian's headless Chromium driven by
 //! playwright-core), which signs in, uploads the example recording, waits for the result and checks
 //! the cards, tables and plots against the API's own report, submits a second assessment with non-default
-//! options, and runs axe-core (WCAG 2 A/AA) on every view it visits, failing on any violation. Screenshots
+//! options, opens a recording with floor and head channels and runs a what-if from its result page, and
+//! runs axe-core (WCAG 2 A/AA) on every view it visits, failing on any violation. Screenshots
 //! land in `tests/artifacts/`.
 //!
 //! A second test runs the page's formatting helpers under `node --test`.
@@ -10,6 +11,12 @@
 //! Needs `/usr/bin/chromium` (or `$CHROMIUM`) and `tests/browser/node_modules` (playwright-core, axe-core);
 //! `scripts/install-test-deps.sh` installs them.
 
+#[path = "support/channels.rs"]
+mod channels_data;
+
+use spinedose_core::head_validation::predicted_head_z_ms2;
+use spinedose_core::spine::SpineOptions;
+use spinedose_core::{BodyMass, SampleRate};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -139,6 +146,19 @@ fn dashboard_signs_in_uploads_and_shows_the_report_in_chromium() {
     let key = initial_key(data_dir.path());
     let fixture = repo().join("tests/fixtures/seatpad_generic_1000Hz_ms2.csv");
     let artifacts = repo().join("tests/artifacts");
+    // A minute with floor and head channels (tests/support/channels.rs): the result page's seat
+    // isolation, head validation and what-if.
+    let m = channels_data::measurement(60.0, 200.0, 2.0, 0.3, 0.05, true, |seat, hz| {
+        predicted_head_z_ms2(
+            seat,
+            SampleRate::new(hz).expect("a rate"),
+            BodyMass::default(),
+            &SpineOptions::default(),
+        )
+        .expect("the model runs")
+    });
+    let channels = data_dir.path().join("channels.csv");
+    std::fs::write(&channels, m.csv(true, true)).expect("the channels file is written");
 
     let status = Command::new("node")
         .arg(repo().join("tests/browser/dashboard.mjs"))
@@ -146,6 +166,7 @@ fn dashboard_signs_in_uploads_and_shows_the_report_in_chromium() {
         .arg(&key)
         .arg(&fixture)
         .arg(&artifacts)
+        .arg(&channels)
         .env("CHROMIUM", &chromium)
         .stdin(Stdio::null())
         .status()

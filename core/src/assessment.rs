@@ -18,6 +18,7 @@ use crate::irf::{self, IrfParams};
 use crate::iso2631_1::{self, LimitProfile};
 use crate::iso2631_5;
 use crate::iso2631_5_2018::{self, Constants2018, Regime};
+use crate::measured_channels;
 use crate::options::Limits;
 use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report};
@@ -45,6 +46,8 @@ pub struct AssessmentOptions {
     /// Whether the independent stages run concurrently (the default) or one after the other on the
     /// caller's thread; the report is bit-identical either way. Not a request field: the caller's choice.
     pub stages: StageScheduling,
+    /// Fit the model's stiffness and damping to the measured head (`options.fit_model`; needs `head_z`).
+    pub fit_model: bool,
 }
 
 /// How [`assess`] schedules its independent stages (ISO 2631-1, ISO 2631-5:2004, the spine model,
@@ -72,6 +75,7 @@ impl AssessmentOptions {
             irf: IrfParams::default(),
             activity: None,
             stages: StageScheduling::default(),
+            fit_model: false,
         }
     }
 }
@@ -151,6 +155,25 @@ pub fn assess(
         .as_ref()
         .and_then(|s| route.finish(s.l5s1_force_n.static_n));
     let irf = irf::report(peak_seat_z_ms2, model_route, &options.subject, &options.irf);
+
+    // Only recordings with floor or head channels pay for these.
+    let (seat_isolation, w_iso) = measured_channels::stage_seat_isolation(&rec);
+    warnings.extend(w_iso);
+    let (validation, w_val) = measured_channels::stage_validation(&rec, options);
+    warnings.extend(w_val);
+    let model_fit = if options.fit_model {
+        let (section, w_fit) = measured_channels::stage_model_fit(
+            &rec,
+            options,
+            spine_report.as_ref(),
+            irf.model.as_ref().map(|m| m.max_percent),
+            validation.as_ref().map(|v| v.head_z.rms_error_ms2),
+        );
+        warnings.extend(w_fit);
+        section
+    } else {
+        None
+    };
     progress(1.0);
 
     Report {
@@ -171,6 +194,10 @@ pub fn assess(
         iso2631_5_2018,
         spine: spine_report,
         irf: Some(irf),
+        seat_isolation,
+        validation,
+        model_fit,
+        comparison: None,
     }
 }
 

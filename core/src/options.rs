@@ -11,6 +11,7 @@ use crate::condition::GravityRemoval;
 use crate::exposure::{ExposureError, ExposureInput, SubjectInput};
 use crate::iso2631_1::LimitProfile;
 use crate::spine::{Integrator, MassScaling, SeatContact, SpineOptions};
+use crate::what_if::Scenario;
 use serde::{Deserialize, Serialize};
 
 /// The threshold profile of the daily exposure classes, by name.
@@ -81,6 +82,10 @@ pub struct OptionsInput {
     pub mass_scaling: Option<MassScaling>,
     /// Threshold profile of the daily exposure classes: `eu` (default) or `de`.
     pub limits: Option<Limits>,
+    /// Fit the spine model's stiffness and damping to the measured head channel (`head_z`) and report the
+    /// model's figures with the fitted model beside the default ones (default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit_model: Option<bool>,
 }
 
 /// Everything an assessment needs beyond the recording, as a client writes it.
@@ -94,6 +99,20 @@ pub struct AssessmentInput {
     pub subject: SubjectInput,
     #[serde(default)]
     pub options: OptionsInput,
+    /// Set on a what-if assessment (`POST /api/v1/assessments/{id}/what-if`): the baseline it varies and
+    /// the scenario; absent on every other assessment.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub what_if: Option<WhatIfInput>,
+}
+
+/// What a what-if assessment varies: its baseline and the scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct WhatIfInput {
+    /// The assessment whose recording and request the scenario starts from.
+    pub baseline_assessment_id: String,
+    pub scenario: Scenario,
 }
 
 impl AssessmentInput {
@@ -113,6 +132,7 @@ impl AssessmentInput {
         let limits = o.limits.unwrap_or_default();
         options.limits = limits.profile();
         options.limits_name = limits;
+        options.fit_model = o.fit_model.unwrap_or(false);
         options.activity = self
             .exposure
             .activity
@@ -144,7 +164,9 @@ impl AssessmentInput {
                 seat_contact: Some(options.spine.contact),
                 mass_scaling: Some(options.spine.scaling),
                 limits: Some(options.limits_name),
+                fit_model: options.fit_model.then_some(true),
             },
+            what_if: None,
         }
     }
 }

@@ -1,4 +1,5 @@
 use crate::axes::{Axis, Xyz};
+use crate::channels::{Channel, Site};
 use serde::{Deserialize, Serialize};
 
 /// Why a set of samples is not a valid recording.
@@ -12,6 +13,18 @@ pub enum RecordingError {
     LengthMismatch { x: usize, y: usize, z: usize },
     #[error("sample {index} of axis {axis} is not a finite number")]
     NonFinite { axis: Axis, index: usize },
+    #[error("channel {channel} has {len} samples where the seat has {seat}")]
+    ChannelLength {
+        channel: Channel,
+        len: usize,
+        seat: usize,
+    },
+    #[error("sample {index} of channel {channel} is not a finite number")]
+    ChannelNonFinite { channel: Channel, index: usize },
+    #[error("channel {0} is given twice")]
+    ChannelTwice(Channel),
+    #[error("channel {0} is a seat axis, not an extra channel")]
+    SeatAsExtra(Channel),
 }
 
 /// Sample rate f_s in Hz; finite, strictly positive and at most [`SampleRate::MAX_HZ`] once constructed.
@@ -61,10 +74,14 @@ impl From<SampleRate> for f64 {
 /// Invariants (checked by [`Recording::new`], so no later stage re-checks them): at least one sample,
 /// three axes of equal length, every sample finite, a valid [`SampleRate`]. Samples are stored as f32
 /// (an 8-hour 1 kHz record is 346 MB, not 691 MB); every computation accumulates in f64.
+///
+/// It may also hold floor and head channels ([`Channel::EXTRA`]), each as long as the seat's and finite,
+/// in [`Channel::EXTRA`] order; every stage that reads only the seat ignores them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Recording {
     rate: SampleRate,
     axes: Xyz<Vec<f32>>,
+    extras: Vec<(Channel, Vec<f32>)>,
 }
 
 impl Recording {
@@ -90,7 +107,60 @@ impl Recording {
                 return Err(RecordingError::NonFinite { axis, index });
             }
         }
-        Ok(Self { rate, axes })
+        Ok(Self {
+            rate,
+            axes,
+            extras: Vec::new(),
+        })
+    }
+
+    /// Adds floor and head channels (any subset, any order); each must be as long as the seat's axes and
+    /// finite, and no channel may be given twice.
+    pub fn with_extras(mut self, extras: Vec<(Channel, Vec<f32>)>) -> Result<Self, RecordingError> {
+        for (channel, samples) in extras {
+            if channel.site == Site::Seat {
+                return Err(RecordingError::SeatAsExtra(channel));
+            }
+            if self.extras.iter().any(|(c, _)| *c == channel) {
+                return Err(RecordingError::ChannelTwice(channel));
+            }
+            if samples.len() != self.len() {
+                return Err(RecordingError::ChannelLength {
+                    channel,
+                    len: samples.len(),
+                    seat: self.len(),
+                });
+            }
+            if let Some(index) = samples.iter().position(|v| !v.is_finite()) {
+                return Err(RecordingError::ChannelNonFinite { channel, index });
+            }
+            self.extras.push((channel, samples));
+        }
+        self.extras.sort_by_key(|(c, _)| c.extra_index());
+        Ok(self)
+    }
+
+    /// The samples of an extra channel, if the recording has it.
+    pub fn extra(&self, channel: Channel) -> Option<&[f32]> {
+        self.extras
+            .iter()
+            .find(|(c, _)| *c == channel)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// The extra channels held, in [`Channel::EXTRA`] order.
+    pub fn extra_channels(&self) -> Vec<Channel> {
+        self.extras.iter().map(|(c, _)| *c).collect()
+    }
+
+    /// The extra channels and their samples, in [`Channel::EXTRA`] order.
+    pub fn extras(&self) -> &[(Channel, Vec<f32>)] {
+        &self.extras
+    }
+
+    /// Removes and returns the extra channels (the seat signal stays).
+    pub fn take_extras(&mut self) -> Vec<(Channel, Vec<f32>)> {
+        std::mem::take(&mut self.extras)
     }
 
     pub fn rate(&self) -> SampleRate {
@@ -120,18 +190,33 @@ impl Recording {
         &self.axes
     }
 
+    /// The rate and the seat axes (any extra channels are dropped).
     pub fn into_axes(self) -> (SampleRate, Xyz<Vec<f32>>) {
         (self.rate, self.axes)
     }
 
-    /// Applies `f` to every sample of every axis, keeping the invariants: a non-finite result is refused.
+    /// Applies `f` to every sample of every seat axis, keeping the invariants: a non-finite result is
+    /// refused. Extra channels are kept as they are.
     pub fn try_map_samples(
         self,
         mut f: impl FnMut(Axis, f32) -> f32,
     ) -> Result<Self, RecordingError> {
-        let (rate, axes) = self.into_axes();
+        let Self { rate, axes, extras } = self;
         let axes = axes.map(|axis, v| v.into_iter().map(|s| f(axis, s)).collect::<Vec<_>>());
-        Self::new(rate, axes.x, axes.y, axes.z)
+        Self::new(rate, axes.x, axes.y, axes.z)?.with_extras(extras)
+    }
+
+    /// Applies `f` to every sample of every extra channel, keeping the invariants.
+    pub fn try_map_extras(
+        mut self,
+        mut f: impl FnMut(Channel, f32) -> f32,
+    ) -> Result<Self, RecordingError> {
+        let extras = self
+            .take_extras()
+            .into_iter()
+            .map(|(c, v)| (c, v.into_iter().map(|s| f(c, s)).collect()))
+            .collect();
+        self.with_extras(extras)
     }
 }
 
@@ -172,6 +257,44 @@ mod tests {
                 index: 1
             })
         );
+    }
+
+    #[test]
+    fn extras_must_match_the_seat_and_be_finite_and_single() {
+        let r = Recording::new(rate(10.0), vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]).unwrap();
+        let head = Channel::new(Site::Head, Axis::Z);
+        let floor = Channel::new(Site::Floor, Axis::Z);
+        let ok = r
+            .clone()
+            .with_extras(vec![(head, vec![1.0; 3]), (floor, vec![2.0; 3])])
+            .unwrap();
+        assert_eq!(ok.extra_channels(), vec![floor, head], "documented order");
+        assert_eq!(ok.extra(floor), Some(&[2.0f32; 3][..]));
+        assert!(matches!(
+            r.clone().with_extras(vec![(head, vec![1.0; 2])]),
+            Err(RecordingError::ChannelLength {
+                len: 2,
+                seat: 3,
+                ..
+            })
+        ));
+        assert!(matches!(
+            r.clone()
+                .with_extras(vec![(head, vec![1.0, f32::NAN, 0.0])]),
+            Err(RecordingError::ChannelNonFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            r.clone()
+                .with_extras(vec![(head, vec![0.0; 3]), (head, vec![0.0; 3])]),
+            Err(RecordingError::ChannelTwice(_))
+        ));
+        assert!(matches!(
+            r.with_extras(vec![(Channel::new(Site::Seat, Axis::X), vec![0.0; 3])]),
+            Err(RecordingError::SeatAsExtra(_))
+        ));
+        // Mapping the seat keeps the extras.
+        let mapped = ok.try_map_samples(|_, v| v + 1.0).unwrap();
+        assert_eq!(mapped.extra(head), Some(&[1.0f32; 3][..]));
     }
 
     #[test]

@@ -10,8 +10,11 @@ use crate::irf::IrfReport;
 use crate::iso2631_1::Iso2631_1Report;
 use crate::iso2631_5::Iso2631_5Report;
 use crate::iso2631_5_2018::Iso2631_5_2018Report;
+use crate::measured_channels::{ModelFitSection, ValidationSection};
+use crate::seat_isolation::SeatIsolationReport;
 use crate::sex::Sex;
 use crate::spine::SpineReport;
+use crate::what_if::Comparison;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -28,6 +31,18 @@ pub struct Report {
     pub iso2631_5_2018: Option<Iso2631_5_2018Report>,
     pub spine: Option<SpineReport>,
     pub irf: Option<IrfReport>,
+    /// ISO 10326-1 seat isolation: present when the recording has a `floor_z` channel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_isolation: Option<SeatIsolationReport>,
+    /// The model against the measured person: present when the recording has a `head_z` channel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<ValidationSection>,
+    /// The model fitted to the person (`options.fit_model` with a `head_z` channel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_fit: Option<ModelFitSection>,
+    /// A what-if assessment's figures beside its baseline's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<Comparison>,
 }
 
 /// What was analysed: the recording as read, and what conditioning did to it.

@@ -338,7 +338,18 @@ fn a_channel_list_reads_x_y_z_from_any_channels_of_the_file() {
         .iter()
         .find(|w| w.code == "wav_channels_ignored")
         .expect("a warning");
-    assert!(w.message.contains("ch1, ch4 (floor_z)"), "{}", w.message);
+    assert!(w.message.contains("ch1 ignored"), "{}", w.message);
+    // The floor channel is read into the recording, on the seat's axes and scale.
+    let floor = d
+        .recording
+        .extra(spinedose_core::Channel::new(
+            spinedose_core::Site::Floor,
+            spinedose_core::Axis::Z,
+        ))
+        .expect("floor_z");
+    let neg_z: Vec<f32> = d.recording.axes().z.iter().map(|v| -v).collect();
+    assert_eq!(floor, neg_z.as_slice());
+    assert_eq!(d.source.extra_channels, ["floor_z"]);
 
     // Per-channel scales follow the file's channels, not x, y, z.
     let pcm: Vec<Vec<i16>> = (0..10).map(|i| vec![i, 2 * i, -3 * i]).collect();

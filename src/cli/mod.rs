@@ -32,6 +32,10 @@ pub enum Command {
     Serve(ServeConfig),
     /// Assess one recording file and print the report (JSON).
     Analyze(crate::analyze::AnalyzeArgs),
+    /// Assess one recording as measured and under a scenario (a suspension seat driven by the floor
+    /// channel, another daily duration or body mass) and print the comparison (JSON).
+    #[command(name = "what-if")]
+    WhatIf(crate::what_if_cli::WhatIfArgs),
     /// Print the OpenAPI document (YAML).
     Openapi,
     /// Print the built-in ISO 2631-5:2018 constants as JSON (edit a copy, pass it with
@@ -137,6 +141,7 @@ fn runtime() -> Result<tokio::runtime::Runtime, ExitCode> {
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Analyze(args) => crate::analyze::run(args),
+        Command::WhatIf(args) => crate::what_if_cli::run(args),
         Command::Openapi => match crate::http::openapi::openapi_yaml() {
             Ok(yaml) => {
                 print!("{yaml}");

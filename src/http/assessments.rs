@@ -61,6 +61,7 @@ impl NewAssessment {
                 exposure: self.exposure,
                 subject: self.subject,
                 options,
+                what_if: None,
             },
         ))
     }
@@ -80,6 +81,9 @@ pub struct AssessmentView {
     pub finished_at: Option<Timestamp>,
     /// The request with every default written out.
     pub request: AssessmentInput,
+    /// The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_assessment_id: Option<String>,
     /// The report when status is done (the same object `spinedose analyze` prints).
     #[schema(value_type = Option<spinedose_core::report::Report>)]
     pub report: Option<Box<serde_json::value::RawValue>>,
@@ -87,7 +91,7 @@ pub struct AssessmentView {
     pub error: Option<Problem>,
 }
 
-fn view(row: AssessmentRow) -> Result<AssessmentView, ApiError> {
+pub(super) fn view(row: AssessmentRow) -> Result<AssessmentView, ApiError> {
     let error = row
         .failure
         .as_ref()
@@ -106,17 +110,22 @@ fn view(row: AssessmentRow) -> Result<AssessmentView, ApiError> {
         created_at: row.created_at,
         started_at: row.started_at,
         finished_at: row.finished_at,
+        baseline_assessment_id: row
+            .request
+            .what_if
+            .as_ref()
+            .map(|w| w.baseline_assessment_id.clone()),
         request: row.request,
         error,
     })
 }
 
-fn location(id: &AssessmentId) -> String {
+pub(super) fn location(id: &AssessmentId) -> String {
     format!("/api/v1/assessments/{id}")
 }
 
 /// A path id that is not a UUID names no assessment.
-fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
+pub(super) fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
     id.parse()
         .map_err(|_| ApiError::NotFound(Missing::Assessment))
 }
@@ -125,7 +134,7 @@ fn assessment_id(id: &str) -> Result<AssessmentId, ApiError> {
 const MAX_IDEMPOTENCY_KEY_CHARS: usize = 255;
 
 /// The `Idempotency-Key` header: 1–255 visible ASCII characters, or a 400 saying so.
-fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
+pub(super) fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
     let Some(value) = headers.get("idempotency-key") else {
         return Ok(None);
     };
@@ -179,8 +188,20 @@ pub async fn create(
     let key = idempotency_key(&headers)?;
     let (recording_id, input) = body.input()?;
     let options = input.parse()?;
-    super::tenant_limits::check_queued(&ctx, &tenant, key.as_deref()).await?;
     let request = AssessmentInput::normalized(&options);
+    queue(&ctx, &tenant, &recording_id, &request, key).await
+}
+
+/// Queues `request` on the recording (after the tenant's queued-jobs limit and the idempotency key) and
+/// answers 202 with the assessment and its Location: what `create` and the what-if share.
+pub(super) async fn queue(
+    ctx: &ApiContext,
+    tenant: &str,
+    recording_id: &RecordingId,
+    request: &AssessmentInput,
+    key: Option<String>,
+) -> Result<Response, ApiError> {
+    super::tenant_limits::check_queued(ctx, tenant, key.as_deref()).await?;
     let idempotency = match key {
         Some(key) => {
             let request_json = serde_json::to_string(&request)
@@ -196,9 +217,9 @@ pub async fn create(
     let (id, replayed) = match ctx
         .store
         .enqueue_assessment(
-            &tenant,
-            &recording_id,
-            &request,
+            tenant,
+            recording_id,
+            request,
             ctx.config.max_queued,
             idempotency.as_ref(),
         )
@@ -216,7 +237,7 @@ pub async fn create(
     }
     let row = ctx
         .store
-        .assessment(&tenant, &id)
+        .assessment(tenant, &id)
         .await
         .or_not_found(Missing::Assessment)?;
     let mut response = (StatusCode::ACCEPTED, Json(view(row)?)).into_response();

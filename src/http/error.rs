@@ -121,6 +121,11 @@ pub enum ProblemCode {
     WebhookTargetForbidden,
     /// A webhook's target host does not resolve (`field`: `url`).
     WebhookTargetUnresolvable,
+    /// A seat scenario needs the floor under the seat, and the recording has no such channel (`field`
+    /// names the scenario's part that needs it, `detail` the channel).
+    ScenarioNeedsFloor,
+    /// A what-if scenario that cannot apply to this baseline (`field` names what is wrong).
+    InvalidScenario,
     // A recording that does not decode (with `line`, `column`, `field` where the decoder could say)
     /// The upload ended before its end (the connection dropped).
     UploadInterrupted,
@@ -190,7 +195,9 @@ impl ProblemCode {
             | InvalidOperator
             | InvalidDayFigures
             | WebhookTargetForbidden
-            | WebhookTargetUnresolvable => "validation",
+            | WebhookTargetUnresolvable
+            | ScenarioNeedsFloor
+            | InvalidScenario => "validation",
             PayloadTooLarge | TenantQuotaExceeded => "payload-too-large",
             UnsupportedMediaType | UnsupportedEncoding => "unsupported-media-type",
             IdempotencyKeyReused => "idempotency-key-reused",
@@ -435,6 +442,10 @@ pub enum ApiError {
     /// A webhook URL that is refused (`field`: `url`).
     #[error("url: {0}")]
     WebhookTarget(crate::webhooks::target::TargetError),
+    #[error("{detail}")]
+    ScenarioNeedsFloor { field: String, detail: String },
+    #[error("{detail}")]
+    InvalidScenario { field: String, detail: String },
     #[error("the job queue is full; retry later")]
     QueueFull { retry_after_s: u32 },
     #[error(
@@ -518,6 +529,8 @@ impl ApiError {
             | Self::DayExceeds24h { .. }
             | Self::InvalidOperator { .. }
             | Self::InvalidDayFigures { .. }
+            | Self::ScenarioNeedsFloor { .. }
+            | Self::InvalidScenario { .. }
             | Self::WebhookTarget(_) => StatusCode::UNPROCESSABLE_ENTITY,
             Self::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             Self::RequestTimeout { .. } => StatusCode::REQUEST_TIMEOUT,
@@ -591,6 +604,8 @@ impl ApiError {
             Self::DayExceeds24h { .. } => ProblemCode::DayExceeds24h,
             Self::InvalidOperator { .. } => ProblemCode::InvalidOperator,
             Self::InvalidDayFigures { .. } => ProblemCode::InvalidDayFigures,
+            Self::ScenarioNeedsFloor { .. } => ProblemCode::ScenarioNeedsFloor,
+            Self::InvalidScenario { .. } => ProblemCode::InvalidScenario,
             Self::WebhookTarget(e) => {
                 use crate::webhooks::target::TargetError;
                 match e {
@@ -611,6 +626,9 @@ impl ApiError {
             Self::InvalidBody { field, .. } => p.field = field.clone(),
             Self::InvalidLabel { field, .. } => p.field = Some(field.clone()),
             Self::InvalidOperator { field, .. } => p.field = Some(field.clone()),
+            Self::ScenarioNeedsFloor { field, .. } | Self::InvalidScenario { field, .. } => {
+                p.field = Some(field.clone())
+            }
             Self::TenantQuotaExceeded {
                 quota_bytes,
                 upload_bytes,

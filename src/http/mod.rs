@@ -53,6 +53,8 @@ pub mod upload;
 pub mod upload_slots;
 /// Webhooks: create (secret shown once), list, get, delete, and each webhook's delivery log.
 pub mod webhooks;
+/// `POST /api/v1/assessments/{id}/what-if`: a scenario of a done assessment, compared with it.
+pub mod what_if;
 
 use crate::config::ServeConfig;
 use crate::store::Store;

@@ -3,7 +3,7 @@
 
 use super::{
     ApiContext, assessments, audit, operator_plots, operators, ops, plots, recordings, reports,
-    segments, webhooks,
+    segments, webhooks, what_if,
 };
 use axum::extract::DefaultBodyLimit;
 use utoipa::openapi::header::{Header, HeaderBuilder};
@@ -78,6 +78,7 @@ pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
         .routes(routes!(assessments::create, assessments::list))
         .routes(routes!(assessments::get))
         .routes(routes!(assessments::series))
+        .routes(routes!(what_if::create_what_if))
         .routes(routes!(plots::plot))
         .routes(routes!(reports::assessment_pdf))
         .routes(routes!(operators::create, operators::list))

@@ -167,6 +167,9 @@ pub struct RecordingSummary {
     #[schema(value_type = spinedose_core::Xyz<f64>)]
     pub detected_gravity_ms2: Xyz<f64>,
     pub warnings: Vec<Warning>,
+    /// The channels held: the seat's `x`, `y`, `z`, then any floor and head channels (`floor_z`,
+    /// `head_x`, …) in the documented order.
+    pub channels: Vec<String>,
     /// What the decoder learnt about the source (time column, start time, columns, …).
     pub source: SourceInfo,
     /// SHA-256 (hex) of the uploaded file's bytes (the `file` part of a multipart upload), so whoever holds
@@ -198,6 +201,11 @@ impl From<RecordingMeta> for RecordingSummary {
             duration_s: m.duration_s,
             detected_gravity_ms2: m.mean_ms2,
             warnings: m.source.warnings.clone(),
+            channels: ["x", "y", "z"]
+                .map(String::from)
+                .into_iter()
+                .chain(m.source.extra_channels.iter().cloned())
+                .collect(),
             source: m.source,
             content_sha256: m.content_sha256,
             status: m.status,

@@ -6,6 +6,8 @@ use crate::store::blobs::BlobError;
 use crate::store::{Store, StoreError};
 use spinedose_core::assessment::AssessmentOptions;
 use spinedose_core::iso2631_5_2018::Constants2018;
+use spinedose_core::report::Report;
+use spinedose_core::what_if::{Scenario, compare};
 use spinedose_core::{Recording, Warning};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
@@ -103,10 +105,55 @@ fn compute_blocking(
     warnings: Vec<Warning>,
     options: &AssessmentOptions,
     progress: &AtomicU64,
-) -> Computed {
+    what_if: Option<(Scenario, Report)>,
+) -> Result<Computed, JobFailure> {
     let mut report_progress =
         |p: f64| progress.store(p.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
-    compute(recording, warnings, options, &mut report_progress)
+    let Some((scenario, baseline)) = what_if else {
+        return Ok(compute(recording, warnings, options, &mut report_progress));
+    };
+    // Checked at submission; only a recording changed since could get here.
+    let (recording, options) = scenario.apply(recording, options).map_err(|e| {
+        JobFailure::new(
+            FailureKind::InvalidStoredRequest,
+            format!("the scenario does not apply: {e}"),
+        )
+    })?;
+    let mut computed = compute(recording, warnings, &options, &mut report_progress);
+    computed.report.comparison = Some(compare(&scenario, &baseline, &computed.report));
+    Ok(computed)
+}
+
+/// The scenario of a what-if job and its baseline's report; a failure when the baseline is gone.
+async fn what_if_baseline(
+    store: &Store,
+    job: &ClaimedJob,
+) -> Result<Option<(Scenario, Report)>, JobFailure> {
+    let Some(what_if) = &job.request.what_if else {
+        return Ok(None);
+    };
+    let gone = |why: String| {
+        JobFailure::new(
+            FailureKind::InvalidStoredRequest,
+            format!(
+                "the baseline assessment {} {why}",
+                what_if.baseline_assessment_id
+            ),
+        )
+    };
+    let id = what_if
+        .baseline_assessment_id
+        .parse()
+        .map_err(|_| gone("is not an assessment id".into()))?;
+    let row = store
+        .assessment(&job.tenant, &id)
+        .await
+        .map_err(|e| gone(format!("cannot be read: {e}")))?
+        .ok_or_else(|| gone("no longer exists".into()))?;
+    let report = row.report.ok_or_else(|| gone("has no report".into()))?;
+    let report: Report =
+        serde_json::from_str(&report).map_err(|e| gone(format!("report does not parse: {e}")))?;
+    Ok(Some((what_if.scenario.clone(), report)))
 }
 
 async fn run_job(worker: &str, ctx: &mut WorkerContext, thread: &ComputeThread, job: ClaimedJob) {
@@ -146,6 +193,13 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, thread: &ComputeThread, 
         }
     };
     let warnings = meta.warnings().to_vec();
+    let what_if = match what_if_baseline(&ctx.store, &job).await {
+        Ok(w) => w,
+        Err(failure) => {
+            log_finish(ctx.queue.fail(&job.id, worker, &failure).await);
+            return;
+        }
+    };
 
     let progress = Arc::new(AtomicU64::new(0f64.to_bits()));
     let compute = ctx.compute.clone();
@@ -153,7 +207,14 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, thread: &ComputeThread, 
     let job_id = job.id.clone();
     let mut task = thread.run(move || {
         catch_unwind(AssertUnwindSafe(|| {
-            compute_blocking(&compute, recording, warnings, &options, &progress_in)
+            compute_blocking(
+                &compute,
+                recording,
+                warnings,
+                &options,
+                &progress_in,
+                what_if,
+            )
         }))
         .map_err(|panic| {
             let msg = panic
@@ -194,7 +255,8 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, thread: &ComputeThread, 
         }
     };
     let finish = match result {
-        Ok(Ok(computed)) => {
+        Ok(Ok(Err(failure))) => ctx.queue.fail(&job.id, worker, &failure).await,
+        Ok(Ok(Ok(computed))) => {
             let done = ctx
                 .queue
                 .complete(&job.id, worker, &computed.report, &computed.series)

@@ -1,6 +1,8 @@
 //! The SVG plots of an assessment (plotters), as pure functions of the report and the model's stored
 //! series: the API serves them (`src/http/plots.rs`) and the PDF report embeds the same SVGs as vectors.
 
+/// The floor and head channels' plots: transmissibilities and the head overlay.
+pub mod channels;
 /// An operator's plots: days and working life.
 pub mod operator;
 
@@ -66,6 +68,7 @@ pub fn source(name: &str) -> Option<PlotSource> {
         "l5s1_force" => series("l5s1_force", "L5/S1 force", "N"),
         "seat_force" => series("seat_force", "Seat force", "N"),
         "r_by_year" | "r_by_year_2018" | "irf_curve" => Some(PlotSource::Report),
+        name if channels::is_channel_plot(name) => Some(PlotSource::Report),
         _ => None,
     }
 }
@@ -126,6 +129,7 @@ pub fn report_svg(
             )
         }
         "r_by_year_2018" => r_by_year_2018_svg(report, constants),
+        name if channels::is_channel_plot(name) => channels::channel_svg(name, report),
         "irf_curve" => {
             let curve = report
                 .irf

@@ -206,6 +206,7 @@ fn placeholder_source(options: &StoredOptions) -> SourceInfo {
         sample_rate_inferred: false,
         start_time: None,
         columns: Vec::new(),
+        extra_channels: Vec::new(),
         warnings: Vec::new(),
     }
 }
@@ -388,9 +389,33 @@ fn concatenate(parts: Vec<Decoded>) -> Result<Decoded, SegmentError> {
     let rate = first.recording.rate();
     let mut source = first.source;
     let mut axes: [Vec<f32>; 3] = Axis::ALL.map(|a| first.recording.axis(a).to_vec());
-    for part in parts {
+    // JSON and WAV segments each name their channels; every segment must hold the first one's.
+    let channels = first.recording.extra_channels();
+    let mut extras: Vec<Vec<f32>> = first
+        .recording
+        .extras()
+        .iter()
+        .map(|(_, v)| v.clone())
+        .collect();
+    for (seq, part) in (1u32..).zip(parts) {
+        if part.recording.extra_channels() != channels {
+            return Err(SegmentError::Invalid {
+                seq,
+                error: IngestError::new(
+                    IngestErrorKind::MissingColumns,
+                    format!(
+                        "segment {seq} has the channels [{}] where the recording has [{}]",
+                        spinedose_core::channels::names(&part.recording.extra_channels()),
+                        spinedose_core::channels::names(&channels)
+                    ),
+                ),
+            });
+        }
         for a in Axis::ALL {
             axes[a.index()].extend_from_slice(part.recording.axis(a));
+        }
+        for (out, (_, v)) in extras.iter_mut().zip(part.recording.extras()) {
+            out.extend_from_slice(v);
         }
         source.rows += part.source.rows;
         for w in part.source.warnings {
@@ -400,8 +425,9 @@ fn concatenate(parts: Vec<Decoded>) -> Result<Decoded, SegmentError> {
         }
     }
     let [x, y, z] = axes;
-    let recording =
-        Recording::new(rate, x, y, z).map_err(|e| SegmentError::Internal(e.to_string()))?;
+    let recording = Recording::new(rate, x, y, z)
+        .and_then(|r| r.with_extras(channels.into_iter().zip(extras).collect()))
+        .map_err(|e| SegmentError::Internal(e.to_string()))?;
     Ok(Decoded { recording, source })
 }
 

@@ -4,7 +4,8 @@
 //! # Format
 //! One object per recording, `<prefix>/recordings/<id>`: the samples as f32 little-endian, interleaved
 //! `x0 y0 z0 x1 y1 z1 …` (12 bytes per sample), the same bytes as the `recording_chunks` rows of
-//! [`super::recordings`]. The object is cut into chunks of `chunk_samples` samples (the last one shorter);
+//! [`super::recordings`]. A recording with floor or head channels holds them after z in each sample, in
+//! the documented order (`x y z floor_z head_z`, 20 bytes); the recording's source summary lists them. The object is cut into chunks of `chunk_samples` samples (the last one shorter);
 //! the database keeps each chunk's sample count and CRC-32C ([`ChunkRef`]), and every load checks them,
 //! so a damaged object is [`BlobError::Corrupt`] naming the chunk, never a silently wrong dose.
 //!
@@ -24,14 +25,19 @@ use object_store::aws::{AmazonS3Builder, AmazonS3ConfigKey};
 use object_store::local::LocalFileSystem;
 use object_store::path::Path;
 use object_store::{ObjectStore, ObjectStoreExt, WriteMultipart};
-use spinedose_core::{Recording, RecordingError, SampleRate};
+use spinedose_core::{Channel, Recording, RecordingError, SampleRate};
 use std::ops::Range;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
-/// Bytes of one triaxial sample: three f32.
+/// Bytes of one triaxial sample: three f32 (more with extra channels: [`frame_bytes`]).
 const BYTES_PER_SAMPLE: usize = 12;
+
+/// Bytes of one sample holding the seat's three axes and `extras` more channels.
+fn frame_bytes(extras: usize) -> usize {
+    BYTES_PER_SAMPLE + 4 * extras
+}
 /// S3's minimum size of every multipart part but the last.
 const MIN_PART_BYTES: usize = 5 * 1024 * 1024;
 /// Parts uploaded at once: enough to keep a link busy while the next part is interleaved, few enough that
@@ -257,7 +263,7 @@ impl BlobStore {
             return Err(bad_chunking());
         }
         let chunk_bytes = chunk_samples
-            .checked_mul(BYTES_PER_SAMPLE)
+            .checked_mul(frame_bytes(recording.extras().len()))
             .ok_or_else(bad_chunking)?;
         let part_bytes = MIN_PART_BYTES
             .div_ceil(chunk_bytes)
@@ -304,12 +310,25 @@ impl BlobStore {
         rate: SampleRate,
         chunks: &[ChunkRef],
     ) -> Result<Recording, BlobError> {
+        self.load_recording_with(id, rate, chunks, &[]).await
+    }
+
+    /// [`Self::load_recording`] of a recording whose samples also hold the `extras` channels.
+    pub async fn load_recording_with(
+        &self,
+        id: &RecordingId,
+        rate: SampleRate,
+        chunks: &[ChunkRef],
+        extras: &[Channel],
+    ) -> Result<Recording, BlobError> {
+        let frame = frame_bytes(extras.len());
         let corrupt = |chunk: u32, reason: String| BlobError::Corrupt {
             recording: id.clone(),
             chunk,
             reason,
         };
-        let layout = ChunkLayout::new(chunks).map_err(|(chunk, reason)| corrupt(chunk, reason))?;
+        let layout =
+            ChunkLayout::new(chunks, frame).map_err(|(chunk, reason)| corrupt(chunk, reason))?;
         let key = self.recording_key(id);
 
         let meta = match self.store.head(&key).await {
@@ -334,6 +353,7 @@ impl BlobStore {
             Vec::with_capacity(samples),
             Vec::with_capacity(samples),
         );
+        let mut extra: Vec<Vec<f32>> = extras.iter().map(|_| Vec::with_capacity(samples)).collect();
         let windows = layout.windows(READ_WINDOW_BYTES);
         let store = &self.store;
         let key = &key;
@@ -372,26 +392,34 @@ impl BlobStore {
                         ),
                     ));
                 }
-                for sample in bytes.chunks_exact(BYTES_PER_SAMPLE) {
+                for sample in bytes.chunks_exact(frame) {
                     let f = |i: usize| {
                         f32::from_le_bytes([sample[i], sample[i + 1], sample[i + 2], sample[i + 3]])
                     };
                     x.push(f(0));
                     y.push(f(4));
                     z.push(f(8));
+                    for (k, v) in extra.iter_mut().enumerate() {
+                        v.push(f(12 + 4 * k));
+                    }
                 }
             }
         }
-        Recording::new(rate, x, y, z).map_err(|e| {
-            let chunk = match &e {
-                RecordingError::NonFinite { index, .. } => layout.chunk_of_sample(*index as u64),
-                _ => 0,
-            };
-            corrupt(
-                chunk,
-                format!("checksums match but the samples are not a recording: {e}"),
-            )
-        })
+        let extras = extras.iter().copied().zip(extra).collect();
+        Recording::new(rate, x, y, z)
+            .and_then(|r| r.with_extras(extras))
+            .map_err(|e| {
+                let chunk = match &e {
+                    RecordingError::NonFinite { index, .. } => {
+                        layout.chunk_of_sample(*index as u64)
+                    }
+                    _ => 0,
+                };
+                corrupt(
+                    chunk,
+                    format!("checksums match but the samples are not a recording: {e}"),
+                )
+            })
     }
 
     /// Copies the raw bytes of one recording object to another store (a migration between a directory
@@ -534,6 +562,8 @@ struct ChunkLayout {
     /// Byte offset of chunk k's start; one more entry, the object's expected size.
     starts: Vec<u64>,
     samples: u64,
+    /// Bytes of one sample (all channels).
+    frame_bytes: u64,
 }
 
 /// Chunks fetched by one ranged get.
@@ -544,7 +574,7 @@ struct Window {
 
 impl ChunkLayout {
     /// Refuses refs that cannot describe an object: none, out of order, or an empty chunk.
-    fn new(chunks: &[ChunkRef]) -> Result<Self, (u32, String)> {
+    fn new(chunks: &[ChunkRef], frame_bytes: usize) -> Result<Self, (u32, String)> {
         if chunks.is_empty() {
             return Err((
                 0,
@@ -567,12 +597,13 @@ impl ChunkLayout {
                 return Err((chunk.idx, "recorded with 0 samples".into()));
             }
             starts.push(offset);
-            offset += u64::from(chunk.samples) * BYTES_PER_SAMPLE as u64;
+            offset += u64::from(chunk.samples) * frame_bytes as u64;
         }
         starts.push(offset);
         Ok(Self {
             starts,
-            samples: offset / BYTES_PER_SAMPLE as u64,
+            samples: offset / frame_bytes as u64,
+            frame_bytes: frame_bytes as u64,
         })
     }
 
@@ -595,7 +626,7 @@ impl ChunkLayout {
     }
 
     fn chunk_of_sample(&self, sample: u64) -> u32 {
-        self.chunk_of_byte(sample * BYTES_PER_SAMPLE as u64)
+        self.chunk_of_byte(sample * self.frame_bytes)
     }
 
     /// An object of `size` bytes holds exactly these chunks, or: which chunk is short, or that there is a
@@ -643,13 +674,17 @@ impl ChunkLayout {
     }
 }
 
-/// Samples `range` as f32 LE, `x y z` per sample.
+/// Samples `range` as f32 LE, `x y z` per sample, then any extra channels in their order.
 fn interleave(recording: &Recording, range: Range<usize>) -> Vec<u8> {
     let axes = recording.axes();
-    let mut blob = Vec::with_capacity(range.len() * BYTES_PER_SAMPLE);
+    let extras = recording.extras();
+    let mut blob = Vec::with_capacity(range.len() * frame_bytes(extras.len()));
     for k in range {
         for v in [axes.x[k], axes.y[k], axes.z[k]] {
             blob.extend_from_slice(&v.to_le_bytes());
+        }
+        for (_, v) in extras {
+            blob.extend_from_slice(&v[k].to_le_bytes());
         }
     }
     blob

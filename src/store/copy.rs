@@ -413,7 +413,10 @@ pub async fn copy_store(
             // Read back through the target: every chunk against the source's checksum.
             let rate = SampleRate::new(meta.sample_rate_hz)
                 .map_err(|e| StoreError::Corrupt(format!("recording {id}: {e}")))?;
-            let copied = to.blobs().load_recording(id, rate, &chunks).await?;
+            let copied = to
+                .blobs()
+                .load_recording_with(id, rate, &chunks, &meta.extra_channels()?)
+                .await?;
             if copied.len() as u64 != meta.samples {
                 return Err(StoreError::Corrupt(format!(
                     "recording {id}: {} of {} samples arrived",

@@ -6,7 +6,7 @@ use crate::ids::RecordingId;
 use crate::timestamp::Timestamp;
 use async_trait::async_trait;
 use spinedose_core::ingest::SourceInfo;
-use spinedose_core::{Axis, Recording, SampleRate, Warning, Xyz};
+use spinedose_core::{Axis, Channel, Recording, SampleRate, Site, Warning, Xyz};
 use std::collections::HashSet;
 
 /// Samples per chunk: 64 Ki triaxial f32 samples = 768 KiB, the unit a checksum covers.
@@ -113,6 +113,21 @@ impl RecordingMeta {
     pub fn with_content_sha256(mut self, sha256_hex: String) -> Self {
         self.content_sha256 = Some(sha256_hex);
         self
+    }
+
+    /// The floor and head channels stored with the seat's samples, in their stored order.
+    pub fn extra_channels(&self) -> Result<Vec<Channel>, StoreError> {
+        self.source
+            .extra_channels
+            .iter()
+            .map(|name| {
+                Channel::parse(name)
+                    .filter(|c| c.site != Site::Seat)
+                    .ok_or_else(|| {
+                        StoreError::Corrupt(format!("recording {}: channel {name:?}", self.id))
+                    })
+            })
+            .collect()
     }
 
     /// The decoder's warnings, which every assessment of the recording repeats.
@@ -594,7 +609,11 @@ impl Store {
         let (meta, chunks) = self.recording_with_chunks(id).await?;
         let rate =
             SampleRate::new(meta.sample_rate_hz).map_err(|e| StoreError::Corrupt(e.to_string()))?;
-        let recording = self.blobs().load_recording(id, rate, &chunks).await?;
+        let extras = meta.extra_channels()?;
+        let recording = self
+            .blobs()
+            .load_recording_with(id, rate, &chunks, &extras)
+            .await?;
         if recording.len() as u64 != meta.samples {
             return Err(StoreError::Corrupt(format!(
                 "recording {id}: {} of {} samples in the blob store",

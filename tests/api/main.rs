@@ -5,6 +5,9 @@ mod assessments;
 mod assessments_csv;
 mod audit;
 mod auth;
+mod channels;
+#[path = "../support/channels.rs"]
+mod channels_data;
 mod compressed;
 mod curl_flow;
 mod errors;

@@ -1,6 +1,6 @@
 // Real-browser test of the dashboard: Debian's headless Chromium driven by playwright-core.
 //
-//   node tests/browser/dashboard.mjs BASE_URL API_KEY EXAMPLE_FILE [ARTIFACT_DIR]
+//   node tests/browser/dashboard.mjs BASE_URL API_KEY EXAMPLE_FILE [ARTIFACT_DIR] [CHANNELS_FILE]
 //
 // Signs in (a wrong key first, which must be refused in words), uploads EXAMPLE_FILE, waits for the
 // result, checks that every headline card shows the figure and class of the API's own report, that the
@@ -10,7 +10,10 @@
 // that the list shows the assessments. axe-core runs on every view it visits (sign-in, form with the
 // Advanced part open, upload problem, result, result problem, list; light and dark scheme, and at phone
 // width where the layout changes), and any violation fails the test. Screenshots (desktop and 390 px
-// phone width) go to ARTIFACT_DIR (default tests/artifacts/). Exit code 0 only when everything held.
+// phone width) go to ARTIFACT_DIR (default tests/artifacts/). With CHANNELS_FILE (a CSV with floor and
+// head channels) it also checks the seat-isolation and model-against-the-head figures and plots of its
+// result, runs a what-if from the result page's form and checks the comparison shown against the API's.
+// Exit code 0 only when everything held.
 
 import { mkdir, readFile } from "node:fs/promises";
 import { createRequire } from "node:module";
@@ -19,7 +22,7 @@ import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const [baseUrl, apiKey, examplePath, artifactArg] = process.argv.slice(2);
+const [baseUrl, apiKey, examplePath, artifactArg, channelsPath] = process.argv.slice(2);
 if (!baseUrl || !apiKey || !examplePath) {
   console.error("usage: node dashboard.mjs BASE_URL API_KEY EXAMPLE_FILE [ARTIFACT_DIR]");
   process.exit(2);
@@ -189,6 +192,69 @@ async function checkOptionsShown(page, options, label) {
       `${label}: the result shows ${OPTION_LABELS[name]} ${expected}${expected === value ? " (default)" : ""} (page: "${text}")`,
     );
   }
+}
+
+/** Waits for an assessment to finish through the API (the page's own polling is not relied on). */
+async function finished(id) {
+  for (let i = 0; i < 1200; i += 1) {
+    const a = await (await api(`/api/v1/assessments/${encodeURIComponent(id)}`)).json();
+    if (a.status === "done" || a.status === "failed") return a;
+    await new Promise((resolve) => setTimeout(resolve, 100));
+  }
+  throw new Error(`assessment ${id} did not finish`);
+}
+
+/** 12. A recording with floor and head channels: its figures, plots and a what-if from the form. */
+async function checkChannels(page) {
+  const upload = await fetch(new URL("/api/v1/recordings", baseUrl), {
+    method: "POST",
+    headers: { Authorization: `Bearer ${apiKey}`, "Content-Type": "text/csv" },
+    body: await readFile(channelsPath),
+  });
+  check(upload.status === 201, `the channels recording is stored (HTTP ${upload.status})`);
+  const recording = await upload.json();
+  const queued = await fetch(new URL("/api/v1/assessments", baseUrl), {
+    method: "POST",
+    headers: { Authorization: `Bearer ${apiKey}`, "Content-Type": "application/json" },
+    body: JSON.stringify({ recording_id: recording.id }),
+  });
+  const baseline = await finished((await queued.json()).id);
+  check(baseline.status === "done" && baseline.report?.seat_isolation && baseline.report?.validation, "the API's report has seat_isolation and validation");
+  await page.goto(`${baseUrl}#/assessments/${encodeURIComponent(baseline.id)}`);
+  await page.waitForFunction((want) => document.body.dataset.resultReady === want, baseline.id, { timeout: RESULT_TIMEOUT_MS });
+  const seatShown = (await page.locator('#channel-facts [data-figure="seat_value_percent"]').innerText()).replace("%", "").trim();
+  check(sameToThreeFigures(seatShown, baseline.report.seat_isolation.seat_value_percent), `the page shows the SEAT value ${seatShown} % (API ${baseline.report.seat_isolation.seat_value_percent})`);
+  const corrShown = (await page.locator('#channel-facts [data-figure="correlation"]').innerText()).trim();
+  check(sameToThreeFigures(corrShown, baseline.report.validation.head_z.correlation), `and the head correlation ${corrShown}`);
+  for (const name of ["seat_transmissibility", "head_transmissibility", "head_overlay"]) {
+    const svg = page.locator(`#plots [data-plot="${name}"] svg`);
+    await svg.first().waitFor({ state: "attached", timeout: 30_000 });
+    check((await svg.count()) > 0, `the ${name} plot is inline SVG`);
+  }
+  check(await page.locator("#what-if").isVisible(), "the result page offers what-if scenarios");
+  await axeCheck(page, "the result page of a recording with floor and head channels");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-channels-desktop.png"), fullPage: true });
+
+  // The default scenario of the form: a suspension seat of 1.5 Hz, ζ 0.3.
+  await page.getByRole("button", { name: "Run the scenario" }).click();
+  await page.waitForFunction((first) => document.body.dataset.resultReady && document.body.dataset.resultReady !== first, baseline.id, { timeout: RESULT_TIMEOUT_MS });
+  const whatIfId = await page.evaluate(() => document.body.dataset.resultReady);
+  const whatIf = await finished(whatIfId);
+  check(whatIf.baseline_assessment_id === baseline.id, `the what-if names its baseline (${whatIf.baseline_assessment_id})`);
+  const comparison = whatIf.report?.comparison;
+  check(Boolean(comparison) && (await page.locator("#comparison").isVisible()), "the what-if's page shows the comparison");
+  for (const figure of ["a8_ms2", "s_ed_mpa", "l5s1_force_max_n"]) {
+    const row = page.locator(`#comparison-table tr[data-figure="${figure}"]`);
+    const baselineShown = (await row.locator('[data-part="baseline"]').innerText()).trim();
+    const scenarioShown = (await row.locator('[data-part="scenario"]').innerText()).trim();
+    check(
+      sameToThreeFigures(baselineShown, comparison[figure].baseline) && sameToThreeFigures(scenarioShown, comparison[figure].scenario),
+      `${figure}: the page shows ${baselineShown} → ${scenarioShown} (API ${comparison[figure].baseline} → ${comparison[figure].scenario})`,
+    );
+  }
+  check(await page.locator("#what-if").isHidden(), "a what-if's page offers no what-if of itself");
+  await axeCheck(page, "the what-if comparison");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-what-if-desktop.png"), fullPage: true });
 }
 
 async function main() {
@@ -564,6 +630,8 @@ async function main() {
     check(operatorOverflow <= 0, `at 390 px the operator page does not scroll sideways (overflow ${operatorOverflow} px)`);
     await axeCheck(page, "the operator page, 390 px wide");
     await page.setViewportSize({ width: 1280, height: 900 });
+
+    if (channelsPath) await checkChannels(page);
 
     check(axeViews.length >= 17, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
     check(pageErrors.length === 0, `no script errors in the page${pageErrors.length ? `: ${pageErrors.join(" | ")}` : ""}`);

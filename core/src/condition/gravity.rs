@@ -92,11 +92,33 @@ pub fn condition(recording: Recording, removal: GravityRemoval) -> Conditioned {
         },
         GravityRemoval::Mean => {
             let offsets = mean;
-            let recording = recording.try_map_samples(|axis, v| {
-                // |v − x̄| ≤ 2·max|v| can leave the f32 range only for absurd inputs; clamp keeps
-                // the result finite so the mapping cannot fail.
-                (f64::from(v) - offsets.get(axis)).clamp(f32::MIN as f64, f32::MAX as f64) as f32
-            });
+            // Floor and head channels lose their own means too (a DC-coupled floor sensor reads 1 g).
+            let extra_means: Vec<(crate::Channel, f64)> = recording
+                .extras()
+                .iter()
+                .map(|(c, v)| {
+                    (
+                        *c,
+                        v.iter().map(|&s| f64::from(s)).sum::<f64>() / v.len() as f64,
+                    )
+                })
+                .collect();
+            let recording = recording
+                .try_map_samples(|axis, v| {
+                    // |v − x̄| ≤ 2·max|v| can leave the f32 range only for absurd inputs; clamp keeps
+                    // the result finite so the mapping cannot fail.
+                    (f64::from(v) - offsets.get(axis)).clamp(f32::MIN as f64, f32::MAX as f64)
+                        as f32
+                })
+                .and_then(|r| {
+                    r.try_map_extras(|c, v| {
+                        let mean = extra_means
+                            .iter()
+                            .find(|(e, _)| *e == c)
+                            .map_or(0.0, |(_, m)| *m);
+                        (f64::from(v) - mean).clamp(f32::MIN as f64, f32::MAX as f64) as f32
+                    })
+                });
             match recording {
                 Ok(recording) => Conditioned {
                     recording,

@@ -1,7 +1,7 @@
 //! Which header columns hold time and the x, y, z accelerations.
 
 use super::units::{Units, hint_from_column_name};
-use crate::Axis;
+use crate::{Axis, Channel, Site};
 
 /// What a column name says about its content.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -12,6 +12,8 @@ pub enum ColumnRole {
         axis: Axis,
         score: u8,
     },
+    /// A floor or head channel (`floor_z`, `chassis_z`, `head_x`).
+    Extra(Channel),
     Other,
 }
 
@@ -136,8 +138,18 @@ pub fn classify(name: &str) -> ColumnRole {
         return ColumnRole::Time;
     }
     let has_accel_word = toks.iter().any(|t| ACCEL_WORDS.contains(&t.as_str()));
+    let site = toks.iter().find_map(|t| match t.as_str() {
+        "floor" | "chassis" => Some(Site::Floor),
+        "head" => Some(Site::Head),
+        _ => None,
+    });
     // The axis is the last token that names one, ignoring trailing unit tokens ("x_g", "Accel_WR_X_CAL").
     for t in toks.iter().rev() {
+        if let Some(axis) = glued_axis(t).or_else(|| axis_letter(t)) {
+            if let Some(site) = site {
+                return ColumnRole::Extra(Channel::new(site, axis));
+            }
+        }
         if let Some(axis) = glued_axis(t) {
             return ColumnRole::Accel { axis, score: 2 };
         }
@@ -158,6 +170,8 @@ pub struct HeaderLayout {
     pub time: Option<usize>,
     /// Column index of source x, y, z.
     pub accel: [usize; 3],
+    /// Column index of each extra channel present, by position in [`Channel::EXTRA`] (source axes).
+    pub extras: [Option<usize>; 6],
     /// The unit all three acceleration columns agree on, if any announces one.
     pub units_hint: Option<Units>,
     /// Whether the time column's name says milliseconds (`_ms`, `[ms]`, `millis`). Unix stamps are told
@@ -169,8 +183,16 @@ pub struct HeaderLayout {
 pub fn layout_from_header(names: &[String]) -> Result<HeaderLayout, String> {
     let mut time = None;
     let mut best: [Option<(usize, u8)>; 3] = [None; 3];
+    let mut extras: [Option<usize>; 6] = [None; 6];
     for (i, name) in names.iter().enumerate() {
         match classify(name) {
+            ColumnRole::Extra(channel) => {
+                if let Some(slot) = channel.extra_index().and_then(|k| extras.get_mut(k))
+                    && slot.is_none()
+                {
+                    *slot = Some(i);
+                }
+            }
             ColumnRole::Time => {
                 if time.is_none() {
                     time = Some(i);
@@ -220,6 +242,7 @@ pub fn layout_from_header(names: &[String]) -> Result<HeaderLayout, String> {
     Ok(HeaderLayout {
         time,
         accel,
+        extras,
         units_hint,
         time_name_says_ms,
     })
@@ -276,5 +299,24 @@ mod tests {
         assert_eq!(l.time, Some(5));
         assert!(l.time_name_says_ms);
         assert!(layout_from_header(&names(&["a", "b", "c"])).is_err());
+    }
+
+    #[test]
+    fn floor_and_head_columns_are_extra_channels_not_seat_axes() {
+        let l = layout_from_header(&names(&[
+            "t",
+            "floor_z",
+            "x",
+            "y",
+            "z",
+            "head_z",
+            "Chassis_X [g]",
+            "head_x",
+        ]))
+        .unwrap();
+        assert_eq!(l.accel, [2, 3, 4]);
+        assert_eq!(l.extras, [Some(6), None, Some(1), Some(7), None, Some(5)]);
+        // A floor channel alone is no seat.
+        assert!(layout_from_header(&names(&["t", "floor_x", "floor_y", "floor_z"])).is_err());
     }
 }

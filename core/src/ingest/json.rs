@@ -1,4 +1,5 @@
-//! Telematics JSON `{ "sample_rate_hz": f, "units": "m/s2"|"g"|"mg", "x": [..], "y": [..], "z": [..] }`.
+//! Telematics JSON `{ "sample_rate_hz": f, "units": "m/s2"|"g"|"mg", "x": [..], "y": [..], "z": [..] }`,
+//! optionally with `"floor": {"x": [..], "y": [..], "z": [..]}` and `"head": {..}` (any subset of axes).
 //!
 //! Deserialised straight into f32 vectors (no `serde_json::Value` tree); a shared cell records which
 //! array element is being read, so an error names its path (`z[123]`) as well as serde_json's line and
@@ -7,6 +8,7 @@
 use super::error::{IngestError, IngestErrorKind};
 use super::units::Units;
 use super::{Columns, IngestOptions};
+use crate::Channel;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use std::cell::RefCell;
 use std::fmt;
@@ -57,6 +59,49 @@ struct Body {
     rate: Option<f64>,
     units: Option<String>,
     axes: [Option<Vec<f32>>; 3],
+    /// By position in [`Channel::EXTRA`].
+    extras: [Option<Vec<f32>>; 6],
+}
+
+/// A `floor` or `head` object: any of `x`, `y`, `z`.
+struct SiteSeed<'a> {
+    path: &'a Path,
+    /// Array names for the error paths, `floor.x` …, in x, y, z order.
+    names: [&'static str; 3],
+}
+
+impl<'de> DeserializeSeed<'de> for SiteSeed<'_> {
+    type Value = [Option<Vec<f32>>; 3];
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> Visitor<'de> for SiteSeed<'_> {
+    type Value = [Option<Vec<f32>>; 3];
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an object with any of x, y, z arrays")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut out: [Option<Vec<f32>>; 3] = Default::default();
+        while let Some(key) = map.next_key::<String>()? {
+            let i = match key.as_str() {
+                "x" => 0,
+                "y" => 1,
+                "z" => 2,
+                _ => {
+                    map.next_value::<IgnoredAny>()?;
+                    continue;
+                }
+            };
+            let seed = AxisSeed {
+                path: self.path,
+                name: self.names[i],
+            };
+            out[i] = Some(map.next_value_seed(seed)?);
+        }
+        Ok(out)
+    }
 }
 
 struct BodySeed<'a> {
@@ -92,6 +137,23 @@ impl<'de> Visitor<'de> for BodySeed<'_> {
                 let v = map.next_value_seed(seed)?;
                 if let Some(slot) = body.axes.get_mut(i) {
                     *slot = Some(v);
+                }
+                continue;
+            }
+            let site = match key.as_str() {
+                "floor" => Some((0, ["floor.x", "floor.y", "floor.z"])),
+                "head" => Some((3, ["head.x", "head.y", "head.z"])),
+                _ => None,
+            };
+            if let Some((first, names)) = site {
+                let got = map.next_value_seed(SiteSeed {
+                    path: self.path,
+                    names,
+                })?;
+                for (k, v) in got.into_iter().enumerate() {
+                    if let Some(slot) = body.extras.get_mut(first + k) {
+                        *slot = v;
+                    }
                 }
                 continue;
             }
@@ -142,6 +204,25 @@ fn json_error(e: &serde_json::Error, path: &Path) -> IngestError {
         Some((name, i)) => err.with_field(format!("{name}[{i}]")),
         None => err,
     }
+}
+
+/// Converts samples to m/s² (`scale` per unit); beyond the f32 range is an error naming `name[j]`.
+fn scale_in_place(v: &mut [f32], scale: f64, name: &str) -> Result<(), IngestError> {
+    if scale == 1.0 {
+        return Ok(());
+    }
+    for (j, s) in v.iter_mut().enumerate() {
+        let scaled = (f64::from(*s) * scale) as f32;
+        if !scaled.is_finite() {
+            return Err(IngestError::new(
+                IngestErrorKind::NonFinite,
+                "beyond the f32 range once converted to m/s²",
+            )
+            .with_field(format!("{name}[{j}]")));
+        }
+        *s = scaled;
+    }
+    Ok(())
 }
 
 /// Decodes the telematics JSON body. Returns the samples (m/s², source axes), units, whether they were
@@ -200,28 +281,34 @@ pub(super) fn read_json<R: Read>(
         ));
     }
     let scale = units.to_ms2();
-    let mut samples: [Vec<f32>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-    for (i, (slot, mut v)) in samples.iter_mut().zip(axes).enumerate() {
-        if scale != 1.0 {
-            for (j, s) in v.iter_mut().enumerate() {
-                let scaled = (f64::from(*s) * scale) as f32;
-                if !scaled.is_finite() {
-                    let name = ["x", "y", "z"].get(i).copied().unwrap_or("?");
-                    return Err(IngestError::new(
-                        IngestErrorKind::NonFinite,
-                        "beyond the f32 range once converted to m/s²",
-                    )
-                    .with_field(format!("{name}[{j}]")));
-                }
-                *s = scaled;
-            }
+    let mut extras = Vec::new();
+    for (channel, v) in Channel::EXTRA.into_iter().zip(body.extras) {
+        let Some(mut v) = v else { continue };
+        let name = format!("{}.{}", channel.site.name(), channel.axis);
+        if v.len() != lens[0] {
+            return Err(IngestError::new(
+                IngestErrorKind::TruncatedRow,
+                format!(
+                    "{name} has {} samples where the seat axes have {}",
+                    v.len(),
+                    lens[0]
+                ),
+            )
+            .with_field(name));
         }
+        scale_in_place(&mut v, scale, &name)?;
+        extras.push((channel, v));
+    }
+    let mut samples: [Vec<f32>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    for ((slot, mut v), name) in samples.iter_mut().zip(axes).zip(["x", "y", "z"]) {
+        scale_in_place(&mut v, scale, name)?;
         *slot = v;
     }
     Ok((
         Columns {
             samples,
             names: ["x", "y", "z"].map(String::from),
+            extras,
         },
         units,
         assumed,

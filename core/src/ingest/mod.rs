@@ -25,7 +25,7 @@ pub use time::TimeKind;
 pub use units::{Units, UnknownUnits};
 pub use wav_channels::{ChannelUse, WavChannels, WavChannelsError};
 
-use crate::{Axis, Recording, RecordingError, SampleRate, Warning};
+use crate::{Axis, Channel, Recording, RecordingError, SampleRate, Warning};
 use serde::{Deserialize, Serialize};
 use std::io::Read;
 use time::TimeChecker;
@@ -157,6 +157,10 @@ pub struct SourceInfo {
     pub start_time: Option<String>,
     /// Source columns used for x, y, z (before axis mapping).
     pub columns: Vec<String>,
+    /// Floor and head channels read besides the seat (`floor_z`, `head_x`, … on ISO axes, after the axis
+    /// map), in the documented order; empty for a seat-only recording.
+    #[serde(default)]
+    pub extra_channels: Vec<String>,
     // `Warning` (axes.rs) has no ToSchema derive yet; described as objects until it does.
     #[cfg_attr(feature = "openapi", schema(value_type = Vec<Object>))]
     pub warnings: Vec<Warning>,
@@ -169,10 +173,12 @@ pub struct Decoded {
     pub source: SourceInfo,
 }
 
-/// Samples of the three source axes, in m/s², with the names of their columns.
+/// Samples of the three source axes, in m/s², with the names of their columns, and any floor and head
+/// channels (on source axes, before the axis map).
 pub(crate) struct Columns {
     pub samples: [Vec<f32>; 3],
     pub names: [String; 3],
+    pub extras: Vec<(Channel, Vec<f32>)>,
 }
 
 /// What a CSV time column said, for [`assemble`].
@@ -241,8 +247,8 @@ pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded
                 decoded.source.warnings.push(Warning::new(
                     "wav_channels_ignored",
                     format!(
-                        "the WAV file has {} channels; x, y, z are {}; {} ignored",
-                        wav.ignored.len() + 3,
+                        "x, y, z are {}; {} ignored (a channels list such as \
+                         x,y,z,floor_z,head_z reads floor and head channels)",
                         decoded.source.columns.join(", "),
                         wav.ignored.join(", ")
                     ),
@@ -267,7 +273,11 @@ fn assemble(
     format: Format,
     options: &IngestOptions,
 ) -> Result<Decoded, IngestError> {
-    let Columns { mut samples, names } = columns;
+    let Columns {
+        mut samples,
+        names,
+        mut extras,
+    } = columns;
     let rows = samples[0].len() as u64;
     if rows == 0 {
         return Err(IngestError::empty());
@@ -305,7 +315,9 @@ fn assemble(
                         let times = t.checker.values().unwrap_or_default();
                         let step_s = declared.map_or(verdict.typical_step_s, |r| r.period_s());
                         let rate = SampleRate::new(1.0 / step_s).map_err(rate_error)?;
-                        samples = interpolate_uniform(&samples, &times, t.checker.first(), spu, step_s)
+                        let mut all: Vec<Vec<f32>> = samples.to_vec();
+                        all.extend(extras.iter().map(|(_, v)| v.clone()));
+                        let mut grid = interpolate_uniform(&all, &times, t.checker.first(), spu, step_s)
                             .ok_or_else(|| IngestError {
                                 message: format!(
                                     "{}; too irregular to interpolate: the uniform grid would hold more \
@@ -314,6 +326,14 @@ fn assemble(
                                 ),
                                 ..irregular.clone()
                             })?;
+                        let extra_grid = grid.split_off(3);
+                        for ((_, v), g) in extras.iter_mut().zip(extra_grid) {
+                            *v = g;
+                        }
+                        let [gx, gy, gz]: [Vec<f32>; 3] = grid
+                            .try_into()
+                            .map_err(|_| IngestError::new(IngestErrorKind::Empty, "no axes"))?;
+                        samples = [gx, gy, gz];
                         warnings.push(Warning::new(
                             "irregular_timestamps_resampled",
                             format!(
@@ -374,11 +394,36 @@ fn assemble(
         iso[axis.index()] = v;
         used_names.push(names[src.index()].clone());
     }
+    // A floor or head channel follows the seat's axis map: its ISO axis is the one the map takes from
+    // its source axis, with the same sign.
+    let extras: Vec<(Channel, Vec<f32>)> = extras
+        .into_iter()
+        .filter_map(|(channel, mut v)| {
+            let (iso_axis, negate) = Axis::ALL.into_iter().find_map(|a| {
+                let (src, negate) = options.axis_map.source(a);
+                (src == channel.axis).then_some((a, negate))
+            })?;
+            if negate {
+                v.iter_mut().for_each(|s| *s = -*s);
+            }
+            Some((Channel::new(channel.site, iso_axis), v))
+        })
+        .collect();
     let [x, y, z] = iso;
-    let recording = Recording::new(rate, x, y, z).map_err(|e| match e {
-        RecordingError::Empty => IngestError::empty(),
-        other => IngestError::new(IngestErrorKind::NonFinite, other.to_string()),
-    })?;
+    let recording = Recording::new(rate, x, y, z)
+        .and_then(|r| r.with_extras(extras))
+        .map_err(|e| match e {
+            RecordingError::Empty => IngestError::empty(),
+            e @ RecordingError::ChannelLength { .. } => {
+                IngestError::new(IngestErrorKind::TruncatedRow, e.to_string())
+            }
+            other => IngestError::new(IngestErrorKind::NonFinite, other.to_string()),
+        })?;
+    let extra_channels = recording
+        .extra_channels()
+        .iter()
+        .map(|c| c.name())
+        .collect();
     Ok(Decoded {
         recording,
         source: SourceInfo {
@@ -389,6 +434,7 @@ fn assemble(
             sample_rate_inferred: inferred,
             start_time,
             columns: used_names,
+            extra_channels,
             warnings,
         },
     })
@@ -400,13 +446,13 @@ const MAX_GRID_PER_ROW: usize = 10;
 /// Linear interpolation of irregularly stamped samples onto t_k = k·step (from the first stamp);
 /// `None` when the grid would exceed [`MAX_GRID_PER_ROW`] points per row.
 fn interpolate_uniform(
-    samples: &[Vec<f32>; 3],
+    samples: &[Vec<f32>],
     times: &[f64],
     first: f64,
     seconds_per_unit: f64,
     step_s: f64,
-) -> Option<[Vec<f32>; 3]> {
-    let n = times.len().min(samples[0].len());
+) -> Option<Vec<Vec<f32>>> {
+    let n = times.len().min(samples.first().map_or(0, Vec::len));
     let span_s = times
         .get(n.saturating_sub(1))
         .map_or(0.0, |t| (t - first) * seconds_per_unit);
@@ -415,11 +461,7 @@ fn interpolate_uniform(
         return None;
     }
     let m = points.max(0.0) as usize + 1;
-    let mut out: [Vec<f32>; 3] = [
-        Vec::with_capacity(m),
-        Vec::with_capacity(m),
-        Vec::with_capacity(m),
-    ];
+    let mut out: Vec<Vec<f32>> = samples.iter().map(|_| Vec::with_capacity(m)).collect();
     let mut j = 0usize;
     for k in 0..m {
         let t = k as f64 * step_s;

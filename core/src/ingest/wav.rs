@@ -1,8 +1,8 @@
 //! WAV: RIFF/WAVE with a `WAVE_FORMAT_PCM` (16/24/32-bit), `WAVE_FORMAT_IEEE_FLOAT` (32/64-bit) or
 //! `WAVE_FORMAT_EXTENSIBLE` (either subformat) `fmt ` chunk. The rate comes from the header.
 //!
-//! Channels 1–3 are x, y, z (before the axis map) unless `wav_channels` names each channel; further
-//! channels are ignored with a warning. Integer PCM carries no unit, so it needs `scale_ms2_per_unit` (one
+//! Channels 1–3 are x, y, z (before the axis map) unless `wav_channels` names each channel (floor and head
+//! channels included); channels neither named nor seat are ignored with a warning. Integer PCM carries no unit, so it needs `scale_ms2_per_unit` (one
 //! value, or one per channel of the file); float samples are in `units` (m/s² when nothing says), or scaled
 //! when a scale is given.
 //!
@@ -232,10 +232,11 @@ fn parse_fmt(b: &[u8], at: u64) -> Result<Fmt, IngestError> {
     })
 }
 
-/// Which file channel holds source x, y, z, and the names of the others.
+/// Which file channel holds source x, y, z and each extra channel, and the names of the others.
 struct Layout {
     index: [usize; 3],
     names: [String; 3],
+    extras: Vec<(crate::Channel, usize)>,
     ignored: Vec<String>,
 }
 
@@ -258,6 +259,7 @@ fn layout(
         return Ok(Layout {
             index: [0, 1, 2],
             names: [0, 1, 2].map(channel_name),
+            extras: Vec::new(),
             ignored: (3..fmt.channels).map(channel_name).collect(),
         });
     };
@@ -279,14 +281,14 @@ fn layout(
         .iter()
         .enumerate()
         .filter_map(|(i, u)| match u {
-            ChannelUse::Seat(_) => None,
-            ChannelUse::Extra(name) => Some(format!("ch{} ({name})", i + 1)),
+            ChannelUse::Seat(_) | ChannelUse::Extra(_) => None,
             ChannelUse::Unused => Some(format!("ch{}", i + 1)),
         })
         .collect();
     Ok(Layout {
         index,
         names: index.map(|i| format!("ch{}", i + 1)),
+        extras: list.extras(),
         ignored,
     })
 }
@@ -322,7 +324,7 @@ fn scales(
     }
     let per = match list.len() {
         1 => [list[0]; 3],
-        n if n == fmt.channels => index.map(|i| list[i]),
+        n if n == fmt.channels => index.map(|i| list.get(i).copied().unwrap_or(1.0)),
         n => {
             return Err(scale_error(format!(
                 "{n} scale_ms2_per_unit values for {} channels: give one, or one per channel",
@@ -411,6 +413,17 @@ pub(super) fn read_wav<R: Read>(
     };
     let layout = layout(&fmt, options.wav_channels.as_ref(), data_start)?;
     let (per, units, units_assumed) = scales(&fmt, options, layout.index)?;
+    // An extra channel's scale follows the seat's rule: one value for all, else its own.
+    let extra_per: Vec<f64> = layout
+        .extras
+        .iter()
+        .map(|&(_, i)| match options.scale_ms2_per_unit.as_slice() {
+            [] => per[0],
+            [one] => *one,
+            list => list.get(i).copied().unwrap_or(per[0]),
+        })
+        .collect();
+    let mut extra_samples: Vec<Vec<f32>> = layout.extras.iter().map(|_| Vec::new()).collect();
     if let Some(d) = options.sample_rate {
         let header = f64::from(fmt.rate_hz);
         if (d.hz() - header).abs() > 0.01 * header {
@@ -479,6 +492,23 @@ pub(super) fn read_wav<R: Read>(
                 }
                 slot.push(s);
             }
+            for (k, (&(channel, file_channel), slot)) in
+                layout.extras.iter().zip(&mut extra_samples).enumerate()
+            {
+                let raw = decode_sample(fmt.encoding, &frame[file_channel * width..]);
+                let scale = extra_per.get(k).copied().unwrap_or(1.0);
+                let s = if scale == 1.0 { raw } else { raw * scale } as f32;
+                if !s.is_finite() {
+                    let index = slot.len();
+                    return Err(IngestError::new(
+                        IngestErrorKind::NonFinite,
+                        format!("sample {index} of {channel} is not a finite number: {raw}"),
+                    )
+                    .with_field(format!("{channel}[{index}]"))
+                    .at_byte(at + (f * block + file_channel * width) as u64));
+                }
+                slot.push(s);
+            }
         }
         if whole < n {
             return Err(IngestError::new(
@@ -502,6 +532,12 @@ pub(super) fn read_wav<R: Read>(
         columns: Columns {
             samples,
             names: layout.names,
+            extras: layout
+                .extras
+                .iter()
+                .map(|&(c, _)| c)
+                .zip(extra_samples)
+                .collect(),
         },
         rate_hz: f64::from(fmt.rate_hz),
         units,

@@ -1,24 +1,20 @@
-//! `--channels` / `channels=`: what each channel of a WAV file holds, in the file's order. Without it the
-//! channels are x, y, z then extras; with it a logger whose channels are z, x, y (or whose first channel is
-//! a tachometer) is read without re-recording.
+//! `--channels` / `channels=`: what each channel of a WAV or raw file holds, in the file's order. Without
+//! it a WAV file's channels 1–3 are x, y, z and any others are ignored with a warning (a fourth channel is
+//! as often a tachometer as a floor sensor), and a raw file is x, y, z; with it a logger whose channels are
+//! z, x, y, whose first channel is a tachometer, or which also records the floor and the head
+//! (`x,y,z,floor_z,head_z`) is read without re-recording.
 
-use crate::Axis;
+use crate::{Axis, Channel, Site};
 use std::fmt;
 use std::str::FromStr;
-
-/// Names of the extra channels, as the CSV header spells them. The model does not use them yet: they are
-/// recognised so a channel list can say what it holds, and reported as ignored.
-const EXTRA: [&str; 6] = [
-    "floor_x", "floor_y", "floor_z", "head_x", "head_y", "head_z",
-];
 
 /// What one channel of the file holds.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ChannelUse {
     /// A seat axis (before the axis map), `x`, `y`, `z` or `seat_x`, `seat_y`, `seat_z`.
     Seat(Axis),
-    /// A floor or head channel (`floor_z`, …), read past and named in the warning.
-    Extra(&'static str),
+    /// A floor or head channel (`floor_z`, …), read into the recording's extra channels.
+    Extra(Channel),
     /// `-`: a channel that holds nothing of ours.
     Unused,
 }
@@ -51,6 +47,18 @@ impl WavChannels {
         &self.0
     }
 
+    /// The floor and head channels named, with the file channel (0-based) holding each.
+    pub fn extras(&self) -> Vec<(Channel, usize)> {
+        self.0
+            .iter()
+            .enumerate()
+            .filter_map(|(i, u)| match u {
+                ChannelUse::Extra(c) => Some((*c, i)),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// The file channel (0-based) that holds seat `axis`.
     pub fn index_of(&self, axis: Axis) -> usize {
         self.0
@@ -62,22 +70,14 @@ impl WavChannels {
 }
 
 fn use_of(name: &str) -> Option<ChannelUse> {
-    let axis = |s: &str| match s {
-        "x" => Some(Axis::X),
-        "y" => Some(Axis::Y),
-        "z" => Some(Axis::Z),
-        _ => None,
-    };
     if name == "-" {
         return Some(ChannelUse::Unused);
     }
-    if let Some(a) = axis(name).or_else(|| name.strip_prefix("seat_").and_then(axis)) {
-        return Some(ChannelUse::Seat(a));
-    }
-    EXTRA
-        .iter()
-        .find(|e| **e == name)
-        .map(|e| ChannelUse::Extra(e))
+    let channel = Channel::parse(name)?;
+    Some(match channel.site {
+        Site::Seat => ChannelUse::Seat(channel.axis),
+        _ => ChannelUse::Extra(channel),
+    })
 }
 
 impl FromStr for WavChannels {
@@ -115,7 +115,7 @@ impl FromStr for WavChannels {
 fn name_of(u: &ChannelUse) -> String {
     match u {
         ChannelUse::Seat(a) => a.to_string(),
-        ChannelUse::Extra(e) => (*e).to_owned(),
+        ChannelUse::Extra(c) => c.name(),
         ChannelUse::Unused => "-".to_owned(),
     }
 }
@@ -138,7 +138,10 @@ mod tests {
         assert_eq!(c.index_of(Axis::Y), 3);
         assert_eq!(c.index_of(Axis::Z), 0);
         assert_eq!(c.uses()[2], ChannelUse::Unused);
-        assert_eq!(c.uses()[4], ChannelUse::Extra("floor_z"));
+        assert_eq!(
+            c.uses()[4],
+            ChannelUse::Extra(Channel::new(Site::Floor, Axis::Z))
+        );
         assert_eq!(c.to_string(), "z,x,-,y,floor_z");
     }
 

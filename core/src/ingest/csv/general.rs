@@ -16,6 +16,7 @@ use crate::ingest::number;
 pub(super) fn parse_row(
     layout: &mut Layout,
     samples: &mut [Vec<f32>; 3],
+    extras: &mut [Vec<f32>; 6],
     line: &[u8],
     padded: &[u8],
     line_no: u64,
@@ -25,11 +26,12 @@ pub(super) fn parse_row(
     // the row's time would already have been pushed, and the quoted path would push it again (a bogus
     // "duplicate timestamp"). Past this check the row holds no quote.
     if memchr::memchr(b'"', line).is_some() {
-        return parse_quoted_row(layout, samples, line, line_no, row);
+        return parse_quoted_row(layout, samples, extras, line, line_no, row);
     }
     let sep = layout.sep;
     let mut pos = 0usize;
     let mut accel = [0f32; 3];
+    let mut extra = [0f32; 6];
     for col in 0..layout.roles.len() {
         if col > 0 {
             if pos >= line.len() {
@@ -76,6 +78,17 @@ pub(super) fn parse_row(
                     return Err(bad_number(layout, cell, line_no, col));
                 }
             },
+            Role::Extra(k) => match number_at(line, padded, pos, sep, layout.decimal) {
+                Some((v, end)) => {
+                    extra[k] = to_sample(layout, v, line_no, col)?;
+                    pos = end;
+                }
+                None => {
+                    let end = field_end(line, pos, sep);
+                    let cell = line.get(pos..end).unwrap_or_default();
+                    return Err(bad_number(layout, cell, line_no, col));
+                }
+            },
         }
     }
     // Fields after the last one read still have to be there.
@@ -89,7 +102,18 @@ pub(super) fn parse_row(
     for (s, v) in samples.iter_mut().zip(accel) {
         s.push(v);
     }
+    push_extras(layout, extras, extra);
     Ok(())
+}
+
+/// Records a row's extra-channel samples, for the channels the layout has.
+#[inline]
+pub(super) fn push_extras(layout: &Layout, extras: &mut [Vec<f32>; 6], row: [f32; 6]) {
+    for ((s, v), col) in extras.iter_mut().zip(row).zip(layout.extra_columns) {
+        if col.is_some() {
+            s.push(v);
+        }
+    }
 }
 
 /// End of the field that starts at `pos`.

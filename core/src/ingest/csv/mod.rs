@@ -51,6 +51,8 @@ struct State<'o> {
     header: Option<Header>,
     layout: Option<Layout>,
     samples: [Vec<f32>; 3],
+    /// Floor and head channels, by position in [`crate::Channel::EXTRA`] (empty when absent).
+    extras: [Vec<f32>; 6],
     /// Data rows read so far.
     rows: u64,
 }
@@ -67,7 +69,15 @@ impl State<'_> {
                 return Ok(());
             }
             self.rows += 1;
-            return general::parse_row(layout, &mut self.samples, line, padded, line_no, self.rows);
+            return general::parse_row(
+                layout,
+                &mut self.samples,
+                &mut self.extras,
+                line,
+                padded,
+                line_no,
+                self.rows,
+            );
         }
         let trimmed = line.trim_ascii();
         if trimmed.is_empty() {
@@ -99,7 +109,15 @@ impl State<'_> {
             self.comment_units,
         )?);
         self.rows += 1;
-        general::parse_row(layout, &mut self.samples, line, padded, line_no, self.rows)
+        general::parse_row(
+            layout,
+            &mut self.samples,
+            &mut self.extras,
+            line,
+            padded,
+            line_no,
+            self.rows,
+        )
     }
 
     fn finish(self) -> Result<(Columns, Units, bool, Option<TimeInfo>), IngestError> {
@@ -120,10 +138,17 @@ impl State<'_> {
             start_unix_s: t.start_unix_s(),
             checker: t.checker,
         });
+        let extras = crate::Channel::EXTRA
+            .into_iter()
+            .zip(self.extras)
+            .zip(layout.extra_columns)
+            .filter_map(|((c, v), col)| col.map(|_| (c, v)))
+            .collect();
         Ok((
             Columns {
                 samples: self.samples,
                 names,
+                extras,
             },
             layout.units,
             layout.units_assumed,
@@ -203,6 +228,7 @@ fn read_csv_tuned<R: Read>(
         header: None,
         layout: None,
         samples: [Vec::new(), Vec::new(), Vec::new()],
+        extras: Default::default(),
         rows: 0,
     };
     let reserve = options.size_hint_bytes.map(|b| b / 16).unwrap_or(0);

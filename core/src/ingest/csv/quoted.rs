@@ -3,6 +3,7 @@
 //! general rows.
 
 use super::cell::{bad_number, parse_cell, time_cell, to_sample, truncated};
+use super::general::push_extras;
 use super::sniff::{Layout, Role};
 use crate::ingest::error::IngestError;
 
@@ -24,6 +25,7 @@ pub(super) fn split_quoted(line: &[u8], sep: u8) -> Vec<Vec<u8>> {
 pub(super) fn parse_quoted_row(
     layout: &mut Layout,
     samples: &mut [Vec<f32>; 3],
+    extras: &mut [Vec<f32>; 6],
     line: &[u8],
     line_no: u64,
     row: u64,
@@ -33,6 +35,7 @@ pub(super) fn parse_quoted_row(
         return Err(truncated(layout, line_no, fields.len()));
     }
     let mut accel = [0f32; 3];
+    let mut extra = [0f32; 6];
     for (col, cell) in fields.iter().enumerate().take(layout.roles.len()) {
         match layout.roles.get(col).copied().unwrap_or(Role::Skip) {
             Role::Skip => {}
@@ -41,10 +44,15 @@ pub(super) fn parse_quoted_row(
                 Some(v) => accel[axis] = to_sample(layout, v, line_no, col)?,
                 None => return Err(bad_number(layout, cell, line_no, col)),
             },
+            Role::Extra(k) => match parse_cell(cell, layout.decimal) {
+                Some(v) => extra[k] = to_sample(layout, v, line_no, col)?,
+                None => return Err(bad_number(layout, cell, line_no, col)),
+            },
         }
     }
     for (s, v) in samples.iter_mut().zip(accel) {
         s.push(v);
     }
+    push_extras(layout, extras, extra);
     Ok(())
 }

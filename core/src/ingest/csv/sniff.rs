@@ -14,6 +14,8 @@ pub(super) enum Role {
     Skip,
     Time,
     Accel(usize),
+    /// An extra channel, by position in [`crate::Channel::EXTRA`].
+    Extra(usize),
 }
 
 /// A header line: its column names, its separator and what the names say.
@@ -33,6 +35,8 @@ pub(super) struct Layout {
     pub expected_fields: usize,
     pub names: Vec<String>,
     pub accel_columns: [usize; 3],
+    /// The column of each extra channel present, by position in [`crate::Channel::EXTRA`].
+    pub extra_columns: [Option<usize>; 6],
     pub units: Units,
     /// Nothing in the file or the request named the units.
     pub units_assumed: bool,
@@ -109,6 +113,11 @@ impl Layout {
                 *r = Role::Accel(axis);
             }
         }
+        for (k, col) in header_layout.extras.iter().enumerate() {
+            if let Some(r) = col.and_then(|c| roles.get_mut(c)) {
+                *r = Role::Extra(k);
+            }
+        }
         let time = match header_layout.time {
             Some(index) => {
                 if let Some(r) = roles.get_mut(index) {
@@ -157,6 +166,7 @@ impl Layout {
             roles,
             expected_fields,
             accel_columns: header_layout.accel,
+            extra_columns: header_layout.extras,
             names,
             units,
             units_assumed,
@@ -185,6 +195,7 @@ fn headless(line_no: u64, fields: usize) -> Result<(Vec<String>, HeaderLayout), 
     let layout = HeaderLayout {
         time: (fields == 4).then_some(0),
         accel: if fields == 4 { [1, 2, 3] } else { [0, 1, 2] },
+        extras: [None; 6],
         units_hint: None,
         time_name_says_ms: false,
     };
