@@ -541,6 +541,122 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
+  /api/v1/assessments/{id}/what-if:
+    post:
+      tags:
+      - assessments
+      summary: Queue a what-if assessment of a done assessment.
+      description: |-
+        The body is one scenario: `{"seat": {"suspension": {"natural_frequency_hz": 1.5, "damping_ratio":
+        0.3}}}` (with optional `fore_aft` and `lateral` suspensions; needs the recording's `floor_z`, and
+        `floor_x` / `floor_y` for those), `{"daily_exposure_h": 4}` or `{"body_mass_kg": 95}`. The new
+        assessment has `baseline_assessment_id`; its report adds `comparison`. `Idempotency-Key` works as for
+        `POST /api/v1/assessments`.
+      operationId: create_what_if
+      parameters:
+      - name: id
+        in: path
+        description: The baseline assessment's id
+        required: true
+        schema:
+          type: string
+      - name: Idempotency-Key
+        in: header
+        description: Makes a retried submission return the first assessment (1–255 visible ASCII characters)
+        required: false
+        schema:
+          type:
+          - string
+          - 'null'
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/Scenario'
+        required: true
+      responses:
+        '202':
+          description: Queued (or, for a replayed Idempotency-Key, the first assessment)
+          headers:
+            Location:
+              schema:
+                type: string
+              description: Path to poll
+            RateLimit:
+              schema:
+                type: string
+              description: 'The tenant''s current service limit on this node (draft-ietf-httpapi-ratelimit-headers): `"default";r=<requests available now>;t=<seconds until one more>`'
+            RateLimit-Policy:
+              schema:
+                type: string
+              description: 'The tenant''s request-rate policy (draft-ietf-httpapi-ratelimit-headers): `"default";q=<requests per minute>;w=60`'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AssessmentView'
+        '400':
+          description: The body is not JSON, or the Idempotency-Key is malformed
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such assessment for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: The baseline is not done yet (`assessment_not_done`)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body is larger than 64 KiB
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Not application/json
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: A field is unknown or out of range (`field` names it); the recording lacks the floor channel a seat scenario needs (`scenario_needs_floor`); the baseline is itself a what-if (`invalid_scenario`)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: The tenant has as many assessments queued or running as it may; or the tenant's request rate is at its limit (`rate_limited`, see Retry-After and RateLimit)
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+                format: int64
+                minimum: 0
+              description: Seconds to wait
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: Queue full (see Retry-After)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /api/v1/audit:
     get:
       tags:
@@ -2593,6 +2709,13 @@ components:
           $ref: '#/components/schemas/OptionsInput'
         subject:
           $ref: '#/components/schemas/SubjectInput'
+        what_if:
+          oneOf:
+          - $ref: '#/components/schemas/WhatIfInput'
+            description: |-
+              Set on a what-if assessment (`POST /api/v1/assessments/{id}/what-if`): the baseline it varies and
+              the scenario; absent on every other assessment.
+          - type: 'null'
       additionalProperties: false
     AssessmentView:
       type: object
@@ -2609,6 +2732,11 @@ components:
         attempts:
           type: integer
           format: int64
+        baseline_assessment_id:
+          type:
+          - string
+          - 'null'
+          description: The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
         created_at:
           $ref: '#/components/schemas/Timestamp'
         error:
@@ -2746,6 +2874,26 @@ components:
           $ref: '#/components/schemas/Extremes'
         name:
           type: string
+    Change:
+      type: object
+      description: One figure of a comparison.
+      properties:
+        baseline:
+          type:
+          - number
+          - 'null'
+          format: double
+        change_percent:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 100 · (scenario − baseline) / baseline; null when either is missing or the baseline is 0.
+        scenario:
+          type:
+          - number
+          - 'null'
+          format: double
     Class:
       type: string
       description: Where an exposure stands against a profile's action and limit values.
@@ -2753,6 +2901,39 @@ components:
       - below_action
       - above_action
       - above_limit
+    Comparison:
+      type: object
+      description: 'The report''s `comparison` section: a scenario''s headline figures beside its baseline''s.'
+      required:
+      - scenario
+      - a8_ms2
+      - vdv_ms175
+      - s_ed_mpa
+      - r
+      - l5s1_force_max_n
+      - irf_max_percent
+      properties:
+        a8_ms2:
+          $ref: '#/components/schemas/Change'
+          description: Daily A(8), highest axis (ISO 2631-1 / 2002/44/EC), m/s².
+        irf_max_percent:
+          $ref: '#/components/schemas/Change'
+          description: The model route's maximum Injury Risk Factor, %.
+        l5s1_force_max_n:
+          $ref: '#/components/schemas/Change'
+          description: The spine model's maximum L5/S1 compression force, N.
+        r:
+          $ref: '#/components/schemas/Change'
+          description: ISO 2631-5:2004 R at the end of the working life.
+        s_ed_mpa:
+          $ref: '#/components/schemas/Change'
+          description: ISO 2631-5:2004 S_ed, MPa.
+        scenario:
+          type: string
+          description: What the scenario changed, in words.
+        vdv_ms175:
+          $ref: '#/components/schemas/Change'
+          description: Daily VDV, highest axis, m/s^1.75.
     ComplexPole:
       type: object
       description: A complex-conjugate pole pair s = −ζω_n ± jω_n√(1−ζ²).
@@ -3000,6 +3181,20 @@ components:
           - number
           - 'null'
           format: double
+    DefaultAndFitted:
+      type: object
+      description: A figure with the default model and with the model fitted to the person.
+      properties:
+        default:
+          type:
+          - number
+          - 'null'
+          format: double
+        fitted:
+          type:
+          - number
+          - 'null'
+          format: double
     DeliveryId:
       type: string
       format: uuid
@@ -3235,6 +3430,76 @@ components:
       enum:
       - mean
       - none
+    HeadTransmissibilityPoint:
+      type: object
+      description: One frequency of the measured and modelled seat-to-head transmissibility.
+      required:
+      - f_hz
+      - measured
+      - model
+      - coherence
+      properties:
+        coherence:
+          type: number
+          format: double
+          description: Coherence γ² of the measured estimate, 0–1.
+        f_hz:
+          type: number
+          format: double
+        measured:
+          type: number
+          format: double
+          description: '|H1| seat → measured head.'
+        model:
+          type: number
+          format: double
+          description: The model's |T_3| (seat to head/neck).
+    HeadValidationReport:
+      type: object
+      description: The report's `validation.head_z` section.
+      required:
+      - rms_measured_ms2
+      - rms_predicted_ms2
+      - rms_error_ms2
+      - correlation
+      - peak_measured_ms2
+      - peak_predicted_ms2
+      - transmissibility
+      - largest_shock_s
+      properties:
+        correlation:
+          type: number
+          format: double
+          description: Pearson correlation of measured and predicted, −1 to 1.
+        largest_shock_s:
+          type: number
+          format: double
+          description: Time of the largest |measured| sample from the record's start, s.
+        peak_measured_ms2:
+          type: number
+          format: double
+          description: max |measured − mean|, m/s².
+        peak_predicted_ms2:
+          type: number
+          format: double
+          description: max |predicted − mean|, m/s².
+        rms_error_ms2:
+          type: number
+          format: double
+          description: r.m.s. of measured − predicted, mean removed, m/s².
+        rms_measured_ms2:
+          type: number
+          format: double
+          description: r.m.s. of the measured head z acceleration, mean removed, m/s².
+        rms_predicted_ms2:
+          type: number
+          format: double
+          description: r.m.s. of the model's head/neck acceleration, mean removed, m/s².
+        transmissibility:
+          type: array
+          items:
+            $ref: '#/components/schemas/HeadTransmissibilityPoint'
+          description: Seat-to-head |H1| measured beside the model's |T_3|, 0.5–20 Hz.
     HealthGuidance:
       type: object
       description: Where the daily values sit against the ISO 2631-1 Annex B caution zone (guidance, not a limit).
@@ -3657,6 +3922,63 @@ components:
       enum:
       - proportional
       - masses-only
+    ModelFitReport:
+      type: object
+      description: The report of a fit (the fitted set itself is returned beside it).
+      required:
+      - stiffness_scale
+      - damping_scale
+      - residual_before
+      - residual_after
+      - points
+      - converged
+      properties:
+        converged:
+          type: boolean
+        damping_scale:
+          type: number
+          format: double
+          description: 's_c: every c_i of the given set multiplied by this.'
+        points:
+          type: integer
+          description: Bins used (0.5–20 Hz, γ² ≥ 0.5).
+          minimum: 0
+        residual_after:
+          type: number
+          format: double
+          description: The same with the fitted set.
+        residual_before:
+          type: number
+          format: double
+          description: Weighted r.m.s. of |T_measured| − |T_model| with the given set.
+        stiffness_scale:
+          type: number
+          format: double
+          description: 's_k: every k_i of the given set multiplied by this.'
+    ModelFitSection:
+      type: object
+      description: |-
+        The report's `model_fit` section (asked with `options.fit_model`): the stiffness and damping scale
+        factors that best reproduce the measured seat-to-head transmissibility, and the model-based figures
+        with the fitted model beside the default ones. ISO 2631-1 and ISO 2631-5 do not use the model, so
+        they do not change.
+      required:
+      - fit
+      - l5s1_force_max_n
+      - irf_max_percent
+      - head_rms_error_ms2
+      properties:
+        fit:
+          $ref: '#/components/schemas/ModelFitReport'
+        head_rms_error_ms2:
+          $ref: '#/components/schemas/DefaultAndFitted'
+          description: The r.m.s. error of the predicted head acceleration against the measured one, m/s².
+        irf_max_percent:
+          $ref: '#/components/schemas/DefaultAndFitted'
+          description: The model route's maximum IRF, %.
+        l5s1_force_max_n:
+          $ref: '#/components/schemas/DefaultAndFitted'
+          description: The maximum L5/S1 compression force, N.
     ModelRouteReport:
       type: object
       description: 'The model route: the 4-body model''s total L5/S1 force as stress.'
@@ -3922,6 +4244,13 @@ components:
         How to compute (the CLI's `--gravity-removal`, `--integrator`, `--seat-contact`, `--mass-scaling`,
         `--limits`); each absent field takes the CLI's default.
       properties:
+        fit_model:
+          type:
+          - boolean
+          - 'null'
+          description: |-
+            Fit the spine model's stiffness and damping to the measured head channel (`head_z`) and report the
+            model's figures with the fitted model beside the default ones (default false).
         gravity_removal:
           oneOf:
           - $ref: '#/components/schemas/GravityRemoval'
@@ -3973,6 +4302,11 @@ components:
               attempts:
                 type: integer
                 format: int64
+              baseline_assessment_id:
+                type:
+                - string
+                - 'null'
+                description: The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
               created_at:
                 $ref: '#/components/schemas/Timestamp'
               error:
@@ -4216,10 +4550,18 @@ components:
               - duration_s
               - detected_gravity_ms2
               - warnings
+              - channels
               - source
               - status
               - segments
               properties:
+                channels:
+                  type: array
+                  items:
+                    type: string
+                  description: |-
+                    The channels held: the seat's `x`, `y`, `z`, then any floor and head channels (`floor_z`,
+                    `head_x`, …) in the documented order.
                 close_error:
                   type:
                   - string
@@ -4462,6 +4804,8 @@ components:
       - invalid_day_figures
       - webhook_target_forbidden
       - webhook_target_unresolvable
+      - scenario_needs_floor
+      - invalid_scenario
       - upload_interrupted
       - empty
       - truncated_row
@@ -4529,10 +4873,18 @@ components:
         - duration_s
         - detected_gravity_ms2
         - warnings
+        - channels
         - source
         - status
         - segments
         properties:
+          channels:
+            type: array
+            items:
+              type: string
+            description: |-
+              The channels held: the seat's `x`, `y`, `z`, then any floor and head channels (`floor_z`,
+              `head_x`, …) in the documented order.
           close_error:
             type:
             - string
@@ -4604,6 +4956,11 @@ components:
       - input
       - exposure
       properties:
+        comparison:
+          oneOf:
+          - $ref: '#/components/schemas/Comparison'
+            description: A what-if assessment's figures beside its baseline's.
+          - type: 'null'
         exposure:
           $ref: '#/components/schemas/ExposureSection'
         input:
@@ -4626,12 +4983,27 @@ components:
           - $ref: '#/components/schemas/Iso2631_5_2018Report'
             description: 'ISO 2631-5:2018 (edition "2018"): vertical axis, sex-specific risk and injury probability.'
           - type: 'null'
+        model_fit:
+          oneOf:
+          - $ref: '#/components/schemas/ModelFitSection'
+            description: The model fitted to the person (`options.fit_model` with a `head_z` channel).
+          - type: 'null'
+        seat_isolation:
+          oneOf:
+          - $ref: '#/components/schemas/SeatIsolationReport'
+            description: 'ISO 10326-1 seat isolation: present when the recording has a `floor_z` channel.'
+          - type: 'null'
         software:
           type: string
           description: The software that computed this report, `spinedose <version>`.
         spine:
           oneOf:
           - $ref: '#/components/schemas/SpineReport'
+          - type: 'null'
+        validation:
+          oneOf:
+          - $ref: '#/components/schemas/ValidationSection'
+            description: 'The model against the measured person: present when the recording has a `head_z` channel.'
           - type: 'null'
     Risk:
       type: string
@@ -4652,12 +5024,72 @@ components:
       - low
       - moderate
       - high
+    Scenario:
+      oneOf:
+      - type: object
+        description: |-
+          `{"seat": {"suspension": {"natural_frequency_hz": 1.5, "damping_ratio": 0.3}}}`: the seat
+          signal the measured floor would give through this seat (needs `floor_z`).
+        required:
+        - seat
+        properties:
+          seat:
+            $ref: '#/components/schemas/SeatScenario'
+            description: |-
+              `{"seat": {"suspension": {"natural_frequency_hz": 1.5, "damping_ratio": 0.3}}}`: the seat
+              signal the measured floor would give through this seat (needs `floor_z`).
+      - type: object
+        description: '`{"daily_exposure_h": 4}`: the same signal over a shorter (or longer) day.'
+        required:
+        - daily_exposure_h
+        properties:
+          daily_exposure_h:
+            type: number
+            format: double
+            description: '`{"daily_exposure_h": 4}`: the same signal over a shorter (or longer) day.'
+      - type: object
+        description: '`{"body_mass_kg": 95}`: the same signal for another operator.'
+        required:
+        - body_mass_kg
+        properties:
+          body_mass_kg:
+            type: number
+            format: double
+            description: '`{"body_mass_kg": 95}`: the same signal for another operator.'
+      description: 'One what-if scenario, as a client writes it: exactly one of the three.'
     SeatContact:
       type: string
       description: Buttock–seat contact law.
       enum:
       - linear
       - compression-only
+    SeatIsolationReport:
+      type: object
+      description: The report's `seat_isolation` section.
+      required:
+      - seat_value_percent
+      - seat_value_vdv_percent
+      - transmissibility
+      properties:
+        resonance_hz:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Frequency of the largest coherent (γ² ≥ 0.8) |H1| in 0.5–20 Hz, Hz; None if there is none.
+        seat_value_percent:
+          type: number
+          format: double
+          description: 'ISO 10326-1 SEAT: 100 · a_w,seat / a_w,floor (Wk), %.'
+        seat_value_vdv_percent:
+          type: number
+          format: double
+          description: 100 · VDV_seat / VDV_floor (Wk), %.
+        transmissibility:
+          type: array
+          items:
+            $ref: '#/components/schemas/TransmissibilityPoint'
+          description: '|H1| floor → seat, 0.5–20 Hz.'
     SeatRoute:
       type: object
       description: The seat route (the paper's).
@@ -4686,6 +5118,28 @@ components:
           type: number
           format: double
           description: Eq. 2 at the peak, MPa.
+    SeatScenario:
+      type: object
+      description: |-
+        The seat a scenario puts between the floor and the operator: a vertical suspension, and optionally
+        fore-aft (x) and lateral (y) ones; an axis without one passes the floor unchanged.
+      required:
+      - suspension
+      properties:
+        fore_aft:
+          oneOf:
+          - $ref: '#/components/schemas/Suspension'
+            description: A fore-aft (x) suspension driven by `floor_x`; without it the seat's x is the floor's.
+          - type: 'null'
+        lateral:
+          oneOf:
+          - $ref: '#/components/schemas/Suspension'
+            description: A lateral (y) suspension driven by `floor_y`; without it the seat's y is the floor's.
+          - type: 'null'
+        suspension:
+          $ref: '#/components/schemas/Suspension'
+          description: The vertical (z) suspension, driven by `floor_z`.
+      additionalProperties: false
     SeriesPoints:
       type: object
       description: 'A decimated signal: times in seconds and values, of equal length.'
@@ -4723,6 +5177,31 @@ components:
       enum:
       - male
       - female
+    SignalWindow:
+      type: object
+      description: 'Two signals over the same short window: sample i is at `start_s + i · step_s`.'
+      required:
+      - start_s
+      - step_s
+      - measured_ms2
+      - predicted_ms2
+      properties:
+        measured_ms2:
+          type: array
+          items:
+            type: number
+            format: float
+        predicted_ms2:
+          type: array
+          items:
+            type: number
+            format: float
+        start_s:
+          type: number
+          format: double
+        step_s:
+          type: number
+          format: double
     SourceInfo:
       type: object
       description: Where the samples came from and what the parser decided.
@@ -4739,6 +5218,13 @@ components:
           items:
             type: string
           description: Source columns used for x, y, z (before axis mapping).
+        extra_channels:
+          type: array
+          items:
+            type: string
+          description: |-
+            Floor and head channels read besides the seat (`floor_z`, `head_x`, … on ISO axes, after the axis
+            map), in the documented order; empty for a seat-only recording.
         format:
           $ref: '#/components/schemas/Format'
         rows:
@@ -4872,6 +5358,21 @@ components:
             description: '`male` (default) or `female`: ISO 2631-5:2018 Annex C''s reference subject.'
           - type: 'null'
       additionalProperties: false
+    Suspension:
+      type: object
+      description: |-
+        A validated linear suspension: f_n and ζ within [`NATURAL_FREQUENCY_RANGE_HZ`] and
+        [`DAMPING_RATIO_RANGE`] once constructed (also when deserialised).
+      required:
+      - natural_frequency_hz
+      - damping_ratio
+      properties:
+        damping_ratio:
+          type: number
+          format: double
+        natural_frequency_hz:
+          type: number
+          format: double
     TimeKind:
       type: string
       description: How a file's time column is written.
@@ -4884,6 +5385,25 @@ components:
     Timestamp:
       type: string
       format: date-time
+    TransmissibilityPoint:
+      type: object
+      description: One point of a measured transmissibility curve.
+      required:
+      - f_hz
+      - modulus
+      - coherence
+      properties:
+        coherence:
+          type: number
+          format: double
+          description: Ordinary coherence γ², 0–1.
+        f_hz:
+          type: number
+          format: double
+        modulus:
+          type: number
+          format: double
+          description: '|H1|, output over input acceleration.'
     Units:
       type: string
       description: Units of the acceleration values in a file; everything downstream is m/s².
@@ -4936,6 +5456,19 @@ components:
           maxLength: 200
           pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       additionalProperties: false
+    ValidationSection:
+      type: object
+      description: 'The report''s `validation` section: the model''s predictions against what was measured on the person.'
+      required:
+      - head_z
+      - head_z_window
+      properties:
+        head_z:
+          $ref: '#/components/schemas/HeadValidationReport'
+          description: The 4-body model's head/neck acceleration against the measured `head_z` (seed 000's plan).
+        head_z_window:
+          $ref: '#/components/schemas/SignalWindow'
+          description: Both signals around the largest measured head shock, for the overlay plot.
     Warning:
       type: object
       description: |-
@@ -4972,6 +5505,19 @@ components:
           $ref: '#/components/schemas/WebhookId'
         url:
           type: string
+    WhatIfInput:
+      type: object
+      description: 'What a what-if assessment varies: its baseline and the scenario.'
+      required:
+      - baseline_assessment_id
+      - scenario
+      properties:
+        baseline_assessment_id:
+          type: string
+          description: The assessment whose recording and request the scenario starts from.
+        scenario:
+          $ref: '#/components/schemas/Scenario'
+      additionalProperties: false
     WorkingLife:
       type: object
       description: R over the operator's working life, year by year.

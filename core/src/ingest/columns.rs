@@ -145,10 +145,10 @@ pub fn classify(name: &str) -> ColumnRole {
     });
     // The axis is the last token that names one, ignoring trailing unit tokens ("x_g", "Accel_WR_X_CAL").
     for t in toks.iter().rev() {
-        if let Some(axis) = glued_axis(t).or_else(|| axis_letter(t)) {
-            if let Some(site) = site {
-                return ColumnRole::Extra(Channel::new(site, axis));
-            }
+        if let Some(axis) = glued_axis(t).or_else(|| axis_letter(t))
+            && let Some(site) = site
+        {
+            return ColumnRole::Extra(Channel::new(site, axis));
         }
         if let Some(axis) = glued_axis(t) {
             return ColumnRole::Accel { axis, score: 2 };
