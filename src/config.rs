@@ -188,6 +188,12 @@ pub struct ServeConfig {
         hide = true
     )]
     pub tenant_limits_refresh_s: f64,
+    /// How long this node trusts what it read of an API key and of a done assessment, in seconds (0: read
+    /// the database on every request). A key revoked, or an assessment deleted or erased, through this
+    /// node holds here at once; through another node or `spinedose keys revoke` (another process), here
+    /// within this bound.
+    #[arg(long, env = "SPINEDOSE_AUTH_CACHE_TTL_S", default_value_t = 5.0)]
+    pub auth_cache_ttl_s: f64,
     /// How long a worker's claim on a job lasts without a heartbeat, in seconds.
     #[arg(long, env = "SPINEDOSE_LEASE_S", default_value_t = 10.0)]
     pub lease_s: f64,
@@ -269,6 +275,7 @@ impl ServeConfig {
             max_queued: 1000,
             tenant_defaults: TenantDefaults::default(),
             tenant_limits_refresh_s: 2.0,
+            auth_cache_ttl_s: 5.0,
             lease_s: 10.0,
             heartbeat_s: 2.5,
             node_id: None,
@@ -324,6 +331,11 @@ impl ServeConfig {
 
     pub fn upload_timeout(&self) -> Duration {
         seconds(self.upload_timeout_s, 0.05, 86_400.0)
+    }
+
+    /// The read caches' TTL: 0 (off) to 300 s.
+    pub fn auth_cache_ttl(&self) -> Duration {
+        seconds(self.auth_cache_ttl_s, 0.0, 300.0)
     }
 
     pub fn tenant_limits_refresh(&self) -> Duration {

@@ -122,7 +122,11 @@ impl Application {
             source,
         })?;
         let node = NodeIdentity::resolve(config.node_id.as_ref(), data_dir)?;
-        let store = config.store.open().await?;
+        let store = config
+            .store
+            .open()
+            .await?
+            .with_read_cache_ttl(config.auth_cache_ttl());
         tracing::info!(
             node = node.id.as_str(),
             database = %config.store.database(),

@@ -16,6 +16,7 @@ use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
+use bytes::Bytes;
 use serde::{Deserialize, Serialize};
 use spinedose_core::condition::GravityRemoval;
 use spinedose_core::decimate::{SeriesPoints, decimate};
@@ -247,13 +248,40 @@ pub async fn get(
     State(ctx): State<ApiContext>,
     Tenant(tenant): Tenant,
     Path(id): Path<String>,
-) -> Result<Json<AssessmentView>, ApiError> {
+) -> Result<Response, ApiError> {
+    let id = assessment_id(&id)?;
+    // A done assessment is final until deleted: its body is kept serialized (src/store/read_cache.rs).
+    if let Some(body) = ctx.store.done_view(&tenant, &id) {
+        return Ok(json_response(body));
+    }
+    let ticket = ctx.store.view_ticket();
     let row = ctx
         .store
-        .assessment(&tenant, &assessment_id(&id)?)
+        .assessment(&tenant, &id)
         .await
         .or_not_found(Missing::Assessment)?;
-    Ok(Json(view(row)?))
+    let done = row.status == Status::Done;
+    let body = Bytes::from(
+        serde_json::to_vec(&view(row)?)
+            .map_err(|e| ApiError::Internal(format!("assessment not serialisable: {e}")))?,
+    );
+    if done {
+        ctx.store
+            .keep_done_view(&tenant, &id, body.clone(), ticket);
+    }
+    Ok(json_response(body))
+}
+
+/// A serialized JSON body, with the content type `Json` gives.
+fn json_response(body: Bytes) -> Response {
+    (
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
+        body,
+    )
+        .into_response()
 }
 
 /// Filters and cursor of the assessment list.

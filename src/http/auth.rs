@@ -1,5 +1,9 @@
 //! Bearer API keys: the request's key is hashed (SHA-256) and looked up; the tenant it belongs to scopes
 //! every query of the request. Another tenant's ids are answered 404, never 403, so ids leak nothing.
+//!
+//! The lookup is [`crate::store::Store::tenant_for_key`]: this node's key cache, read from the database
+//! at most `--auth-cache-ttl-s` ago (a revocation through this node holds at once, one through another
+//! node or the CLI within that TTL; see [`crate::store::read_cache`]).
 
 use super::ApiContext;
 use super::error::ApiError;

@@ -11,7 +11,6 @@
 
 use super::ApiContext;
 use super::error::ApiError;
-use crate::store::keys::hash_key;
 use axum::extract::{Request, State};
 use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::middleware::Next;
@@ -27,9 +26,6 @@ pub const RATELIMIT: HeaderName = HeaderName::from_static("ratelimit");
 
 /// The policy's window: the quota is per minute.
 const WINDOW_S: u64 = 60;
-
-/// How many API keys the tenant cache holds before it starts again (keys are few; this bounds a flood).
-const MAX_CACHED_KEYS: usize = 10_000;
 
 /// One tenant's bucket: `capacity` = requests per minute, refilled at capacity / 60 tokens a second.
 #[derive(Clone, Copy, Debug)]
@@ -108,14 +104,13 @@ impl Bucket {
     }
 }
 
-/// This node's buckets, and which tenant each API key (by hash) belongs to.
+/// This node's buckets. Which tenant a key belongs to comes from the store's key cache
+/// ([`crate::store::Store::tenant_for_key`]), the one the `Tenant` extractor reads, so a refused request
+/// costs no query; a key revoked since is refused by the handler and its token given back (see
+/// [`rate_limit`]).
 #[derive(Debug, Default)]
 pub struct RateLimiter {
     buckets: Mutex<HashMap<String, Bucket>>,
-    /// SHA-256 of a key → its tenant, so that a refused request costs no query. Only the bucket is chosen
-    /// with it: the handler still looks its key up, and a revoked key's token is given back (see
-    /// [`rate_limit`]).
-    tenants: Mutex<HashMap<String, String>>,
 }
 
 impl RateLimiter {
@@ -149,27 +144,6 @@ impl RateLimiter {
             .lock()
             .unwrap_or_else(PoisonError::into_inner)
             .retain(|_, b| !b.is_full(now));
-    }
-
-    /// The tenant of an API key: from the cache, else from the database (unknown keys are not cached).
-    async fn tenant_of(&self, ctx: &ApiContext, key: &str) -> Option<String> {
-        let hash = hash_key(key);
-        let cached = self
-            .tenants
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .get(&hash)
-            .cloned();
-        if cached.is_some() {
-            return cached;
-        }
-        let tenant = ctx.store.tenant_for_key(key).await.ok().flatten()?;
-        let mut tenants = self.tenants.lock().unwrap_or_else(PoisonError::into_inner);
-        if tenants.len() >= MAX_CACHED_KEYS {
-            tenants.clear();
-        }
-        tenants.insert(hash, tenant.clone());
-        Some(tenant)
     }
 }
 
@@ -206,7 +180,7 @@ pub async fn rate_limit(State(ctx): State<ApiContext>, request: Request, next: N
     let Some(key) = bearer_key(request.headers()).map(str::to_owned) else {
         return next.run(request).await;
     };
-    let Some(tenant) = ctx.rate_limiter.tenant_of(&ctx, &key).await else {
+    let Some(tenant) = ctx.store.tenant_for_key(&key).await.ok().flatten() else {
         return next.run(request).await;
     };
     let limits = ctx.tenant_limits.get(&tenant);

@@ -5,6 +5,9 @@
 //! the freed content and the WAL is checkpointed and truncated after an erasure, so the erased bytes do
 //! not linger in the files either; on PostgreSQL the dead tuples are gone once (auto)vacuum has run.
 //!
+//! A done assessment this node remembers (see [`super::read_cache`]) is forgotten when the erasure
+//! commits; a node that did not erase answers it from memory for at most `--auth-cache-ttl-s` more.
+//!
 //! The audit trail keeps that an erasure happened (the erased row's opaque id, the actor, the time): no
 //! label and nothing of the data.
 
@@ -106,6 +109,8 @@ impl Store {
         if !self.erase_recording_rows(tenant, id).await? {
             return Ok(Erased::NotFound);
         }
+        // This node answers none of the erased assessments from memory (other nodes: within the TTL).
+        self.forget_done_views();
         self.erase_samples(std::slice::from_ref(id)).await?;
         self.scrub_after_erasure().await?;
         Ok(Erased::Yes)
@@ -126,6 +131,7 @@ impl Store {
                 ));
             }
         };
+        self.forget_done_views();
         self.erase_samples(&recordings).await?;
         self.scrub_after_erasure().await?;
         Ok(Erased::Yes)

@@ -1,6 +1,6 @@
 use super::postgres::PgDb;
 use super::sqlite::SqliteDb;
-use super::{StoreError, now};
+use super::{Store, StoreError, now};
 use crate::ids::KeyId;
 use crate::timestamp::Timestamp;
 use async_trait::async_trait;
@@ -43,8 +43,8 @@ fn new_key(tenant: &str) -> (KeyInfo, String) {
 const INSERT_KEY: &str =
     "INSERT INTO api_keys (id, tenant, key_sha256, prefix, created_at) VALUES ($1, $2, $3, $4, $5)";
 
-/// API keys. Keys are not cached: every request looks its key up, so a revocation holds on every node
-/// from the moment it commits.
+/// API keys, as rows. Requests go through [`Store::tenant_for_key`], which remembers a found key for the
+/// read-cache TTL (see [`super::read_cache`] for how long a revocation elsewhere may take to hold here).
 #[async_trait]
 pub trait KeyRows {
     /// Creates a key for `tenant`; returns its row and the key (shown once).
@@ -135,3 +135,33 @@ macro_rules! key_rows {
 
 key_rows!(SqliteDb);
 key_rows!(PgDb);
+
+impl Store {
+    /// The tenant of an unrevoked key, or None: from this node's key cache when it read the key less than
+    /// the TTL ago, else from the database (and then remembered; an unknown key is never remembered).
+    pub async fn tenant_for_key(&self, key: &str) -> Result<Option<String>, StoreError> {
+        let cache = &self.read_caches().keys;
+        if !cache.is_enabled() {
+            return self.database().tenant_for_key(key).await;
+        }
+        let hash: [u8; 32] = Sha256::digest(key.as_bytes()).into();
+        let read_at = std::time::Instant::now();
+        if let Some(tenant) = cache.get(&hash, read_at) {
+            return Ok(Some(tenant));
+        }
+        let generation = cache.generation();
+        let tenant = self.database().tenant_for_key(key).await?;
+        if let Some(tenant) = &tenant {
+            cache.insert(hash, tenant.clone(), tenant.len() + 32, generation, read_at);
+        }
+        Ok(tenant)
+    }
+
+    /// Revokes a key (see [`KeyRows::revoke_key`]) and forgets every key this node remembers, so the
+    /// revocation holds here from the moment it commits.
+    pub async fn revoke_key(&self, id: &KeyId) -> Result<bool, StoreError> {
+        let revoked = self.database().revoke_key(id).await;
+        self.read_caches().keys.clear();
+        revoked
+    }
+}

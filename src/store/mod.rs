@@ -32,6 +32,8 @@ pub mod keys;
 pub mod operators;
 /// PostgreSQL: pool, migrations under its advisory lock, `FOR UPDATE SKIP LOCKED`, LISTEN/NOTIFY.
 pub mod postgres;
+/// This node's caches of API keys and done assessments, bounded and expiring (`--auth-cache-ttl-s`).
+pub mod read_cache;
 /// Recordings as rows plus chunk references; idempotency keys.
 pub mod recordings;
 /// The bytes of an open recording's segments in the blob store.
@@ -44,6 +46,8 @@ pub mod sqlite;
 pub mod storage_full;
 /// Deleting blobs whose recording never committed.
 pub mod sweep;
+/// A bounded, expiring LRU map with an invalidation generation (the read caches' one structure).
+pub mod ttl_cache;
 /// Per-tenant limits (`spinedose tenants set-limits`) and the usage they bound (queued jobs, stored bytes).
 pub mod tenant_limits;
 /// `--database-url`: which backend and where.
@@ -141,6 +145,8 @@ pub trait Database:
 pub struct Store {
     db: Arc<dyn Database>,
     blobs: BlobStore,
+    /// What this node remembers of keys and done assessments (disabled until [`Store::with_read_cache_ttl`]).
+    caches: Arc<read_cache::ReadCaches>,
 }
 
 impl std::ops::Deref for Store {
@@ -174,7 +180,22 @@ impl Store {
                 "moved samples from the database to the blob store"
             );
         }
-        Ok(Self { db, blobs })
+        Ok(Self {
+            db,
+            blobs,
+            caches: Arc::new(read_cache::ReadCaches::new(std::time::Duration::ZERO)),
+        })
+    }
+
+    /// This store with fresh read caches that trust a read for `ttl` (zero: no caching). `serve` sets
+    /// it from `--auth-cache-ttl-s`; every other command reads the database each time.
+    pub fn with_read_cache_ttl(mut self, ttl: std::time::Duration) -> Self {
+        self.caches = Arc::new(read_cache::ReadCaches::new(ttl));
+        self
+    }
+
+    pub(crate) fn read_caches(&self) -> &read_cache::ReadCaches {
+        &self.caches
     }
 
     pub fn blobs(&self) -> &BlobStore {

@@ -501,6 +501,8 @@ impl Store {
     ) -> Result<OperatorDeleted, StoreError> {
         let deleted = self.delete_operator_rows(tenant, id, cascade).await?;
         if let OperatorDeleted::Yes(recordings) = &deleted {
+            // Its recordings' assessments are gone: this node answers none of them from memory.
+            self.forget_done_views();
             for rec in recordings {
                 if let Err(e) = self.blobs().delete_recording(rec).await {
                     tracing::warn!(recording = %rec, error = %e, "deleting samples failed; the sweeper retries");

@@ -615,6 +615,8 @@ impl Store {
     ) -> Result<Deleted, StoreError> {
         let deleted = self.delete_recording_row(tenant, id, cascade).await?;
         if deleted == Deleted::Yes {
+            // Its assessments (with `cascade`) are gone: this node answers none of them from memory.
+            self.forget_done_views();
             self.delete_blob(id).await;
         }
         Ok(deleted)

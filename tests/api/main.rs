@@ -5,6 +5,7 @@ mod assessments;
 mod assessments_csv;
 mod audit;
 mod auth;
+mod auth_cache;
 mod compressed;
 mod curl_flow;
 mod errors;
