@@ -15,10 +15,18 @@ use axum::http::request::Parts;
 #[derive(Clone, Debug)]
 pub struct Tenant(pub String);
 
+/// The tenant the rate-limit layer already found for this request's key (a request extension only that
+/// layer inserts): the extractor takes it rather than look the key up a second time.
+#[derive(Clone, Debug)]
+pub(super) struct KeyTenant(pub(super) String);
+
 impl FromRequestParts<ApiContext> for Tenant {
     type Rejection = ApiError;
 
     async fn from_request_parts(parts: &mut Parts, ctx: &ApiContext) -> Result<Self, ApiError> {
+        if let Some(KeyTenant(tenant)) = parts.extensions.remove::<KeyTenant>() {
+            return Ok(Tenant(tenant));
+        }
         let key = parts
             .headers
             .get(header::AUTHORIZATION)

@@ -105,9 +105,8 @@ impl Bucket {
 }
 
 /// This node's buckets. Which tenant a key belongs to comes from the store's key cache
-/// ([`crate::store::Store::tenant_for_key`]), the one the `Tenant` extractor reads, so a refused request
-/// costs no query; a key revoked since is refused by the handler and its token given back (see
-/// [`rate_limit`]).
+/// ([`crate::store::Store::tenant_for_key`]), so a refused request costs no query; the tenant found is
+/// handed to the `Tenant` extractor with the request, so an allowed one looks its key up once.
 #[derive(Debug, Default)]
 pub struct RateLimiter {
     buckets: Mutex<HashMap<String, Bucket>>,
@@ -173,7 +172,7 @@ pub fn set_fields(headers: &mut HeaderMap, d: &Decision) {
 /// The route layer: a request with a known key takes a token from its tenant's bucket or is refused with
 /// 429. Requests without a (known) key pass untouched to the handler, which answers them 401; so do the
 /// operations routes, which take no tenant's key.
-pub async fn rate_limit(State(ctx): State<ApiContext>, request: Request, next: Next) -> Response {
+pub async fn rate_limit(State(ctx): State<ApiContext>, mut request: Request, next: Next) -> Response {
     if !request.uri().path().starts_with("/api/") {
         return next.run(request).await;
     }
@@ -188,9 +187,12 @@ pub async fn rate_limit(State(ctx): State<ApiContext>, request: Request, next: N
         .rate_limiter
         .take(&tenant, limits.requests_per_minute, Instant::now());
     let mut response = if decision.allowed {
+        request
+            .extensions_mut()
+            .insert(super::auth::KeyTenant(tenant.clone()));
         let response = next.run(request).await;
         if response.status() == StatusCode::UNAUTHORIZED {
-            // The key was revoked since it was cached: the request was not the tenant's.
+            // Not the tenant's request after all (the handler refused its key): give the token back.
             ctx.rate_limiter.refund(&tenant);
             return response;
         }

@@ -144,7 +144,9 @@ pub trait Database:
 #[derive(Clone, Debug)]
 pub struct Store {
     db: Arc<dyn Database>,
-    blobs: BlobStore,
+    /// Behind an `Arc`: the store is cloned with every handler's context, several times a request, and the
+    /// blob store's paths and description would be copied each time.
+    blobs: Arc<BlobStore>,
     /// What this node remembers of keys and done assessments (disabled until [`Store::with_read_cache_ttl`]).
     caches: Arc<read_cache::ReadCaches>,
 }
@@ -182,7 +184,7 @@ impl Store {
         }
         Ok(Self {
             db,
-            blobs,
+            blobs: Arc::new(blobs),
             caches: Arc::new(read_cache::ReadCaches::new(std::time::Duration::ZERO)),
         })
     }

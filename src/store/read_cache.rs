@@ -73,8 +73,11 @@ impl Store {
 
     /// The remembered `GET` body of `tenant`'s done assessment `id`, if this node has a fresh one.
     pub fn done_view(&self, tenant: &str, id: &AssessmentId) -> Option<Bytes> {
-        let (owner, body) = self.read_caches().views.get(id, Instant::now())?;
-        (owner == tenant).then_some(body)
+        self.read_caches()
+            .views
+            .get_with(id, Instant::now(), |(owner, body)| {
+                (owner == tenant).then(|| body.clone())
+            })
     }
 
     /// Taken before reading an assessment whose body may be kept.

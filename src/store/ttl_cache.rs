@@ -62,16 +62,19 @@ impl<K: Hash + Eq, V: Clone> TtlCache<K, V> {
 
     /// The value read for `key` less than `ttl` before `now`, if there is one.
     pub fn get(&self, key: &K, now: Instant) -> Option<V> {
+        self.get_with(key, now, |v| Some(v.clone()))
+    }
+
+    /// `f` of the value read for `key` less than `ttl` before `now`, under the lock (so a caller that
+    /// needs a part of the value copies only that part).
+    pub fn get_with<R>(&self, key: &K, now: Instant, f: impl FnOnce(&V) -> Option<R>) -> Option<R> {
         if !self.is_enabled() {
             return None;
         }
         let mut inner = self.lock();
-        let fresh = {
-            let entry = inner.map.get(key)?;
-            now.saturating_duration_since(entry.read_at) < self.ttl
-        };
-        if fresh {
-            return inner.map.peek(key).map(|e| e.value.clone());
+        let entry = inner.map.get(key)?;
+        if now.saturating_duration_since(entry.read_at) < self.ttl {
+            return f(&entry.value);
         }
         if let Some(stale) = inner.map.remove(key) {
             inner.total_bytes -= stale.weight_bytes;
