@@ -266,8 +266,7 @@ pub async fn get(
             .map_err(|e| ApiError::Internal(format!("assessment not serialisable: {e}")))?,
     );
     if done {
-        ctx.store
-            .keep_done_view(&tenant, &id, body.clone(), ticket);
+        ctx.store.keep_done_view(&tenant, &id, body.clone(), ticket);
     }
     Ok(json_response(body))
 }

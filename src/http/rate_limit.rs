@@ -172,7 +172,11 @@ pub fn set_fields(headers: &mut HeaderMap, d: &Decision) {
 /// The route layer: a request with a known key takes a token from its tenant's bucket or is refused with
 /// 429. Requests without a (known) key pass untouched to the handler, which answers them 401; so do the
 /// operations routes, which take no tenant's key.
-pub async fn rate_limit(State(ctx): State<ApiContext>, mut request: Request, next: Next) -> Response {
+pub async fn rate_limit(
+    State(ctx): State<ApiContext>,
+    mut request: Request,
+    next: Next,
+) -> Response {
     if !request.uri().path().starts_with("/api/") {
         return next.run(request).await;
     }

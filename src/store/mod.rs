@@ -46,10 +46,10 @@ pub mod sqlite;
 pub mod storage_full;
 /// Deleting blobs whose recording never committed.
 pub mod sweep;
-/// A bounded, expiring LRU map with an invalidation generation (the read caches' one structure).
-pub mod ttl_cache;
 /// Per-tenant limits (`spinedose tenants set-limits`) and the usage they bound (queued jobs, stored bytes).
 pub mod tenant_limits;
+/// A bounded, expiring LRU map with an invalidation generation (the read caches' one structure).
+pub mod ttl_cache;
 /// `--database-url`: which backend and where.
 pub mod url;
 /// Webhooks, the outbox of their deliveries (claimed under a lease), the operator-day bookkeeping.

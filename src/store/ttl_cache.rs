@@ -205,7 +205,10 @@ mod tests {
         cache.insert("k", 1, 1, before, t0);
         cache.clear();
         assert_eq!(cache.get(&"k", t0), None);
-        assert!(!cache.insert("k", 1, 1, before, t0), "read before the clear");
+        assert!(
+            !cache.insert("k", 1, 1, before, t0),
+            "read before the clear"
+        );
         assert!(cache.insert("k", 2, 1, cache.generation(), t0));
         assert_eq!(cache.get(&"k", t0), Some(2));
     }
