@@ -5,6 +5,7 @@ mod assessments;
 mod assessments_csv;
 mod audit;
 mod auth;
+mod auth_cache;
 mod channels;
 #[path = "../support/channels.rs"]
 mod channels_data;
