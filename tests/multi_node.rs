@@ -290,16 +290,31 @@ async fn two_nodes_share_state_samples_and_work() {
         .and_then(|l| l.split('\t').next())
         .expect("acme's key listed")
         .to_owned();
+    // `keys revoke` is another process: each node's key cache keeps the key for at most
+    // --auth-cache-ttl-s (5 s by default), then every node refuses it.
     cli(&["revoke", &acme_id]);
+    let revoked = std::time::Instant::now();
     for node in [&a, &b] {
-        let (status, _) = acme_api
-            .json(
-                acme_api
-                    .client
-                    .get(format!("{}/api/v1/recordings", node.address)),
-            )
-            .await;
-        assert_eq!(status, 401, "revoked on {}", node.address);
+        loop {
+            let (status, _) = acme_api
+                .json(
+                    acme_api
+                        .client
+                        .get(format!("{}/api/v1/recordings", node.address)),
+                )
+                .await;
+            if status == 401 {
+                break;
+            }
+            assert_eq!(status, 200, "on {}", node.address);
+            assert!(
+                revoked.elapsed() < Duration::from_secs(5) + Duration::from_millis(1500),
+                "revoked key still accepted on {} after {:?}",
+                node.address,
+                revoked.elapsed()
+            );
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
     }
 
     let (mut a, mut b) = (a, b);
