@@ -152,22 +152,8 @@ fn curves_svg(
     curves: &[Curve],
 ) -> Result<String, PlotError> {
     let draw = |e: &dyn std::fmt::Display| PlotError::Draw(e.to_string());
-    let all = || curves.iter().flat_map(|c| c.points.iter());
-    let (mut x0, mut x1) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
-    let (mut y0, mut y1) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.1), b.max(p.1))
-    });
-    if !(x0.is_finite() && x1.is_finite()) {
-        (x0, x1) = (0.0, 1.0);
-    } else if x1 <= x0 {
-        x1 = x0 + 1.0;
-    }
-    if !(y0.is_finite() && y1.is_finite()) {
-        (y0, y1) = (0.0, 1.0);
-    }
-    let pad = ((y1 - y0) * 0.05).max(1e-9);
+    let points: Vec<&[(f64, f64)]> = curves.iter().map(|c| c.points.as_slice()).collect();
+    let (xs, ys) = super::ranges(&points, &[]);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 420)).into_drawing_area();
@@ -177,7 +163,7 @@ fn curves_svg(
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .build_cartesian_2d(xs, ys)
             .map_err(|e| draw(&e))?;
         chart
             .configure_mesh()

@@ -201,6 +201,32 @@ fn r_by_year_2018_svg(report: &Report, constants: &Constants2018) -> Result<Stri
     )
 }
 
+/// The x range of `curves` and their y range with `extra_y` (reference lines) and 5 % padding; a unit
+/// range where there is nothing to span.
+pub(crate) fn ranges(
+    curves: &[&[(f64, f64)]],
+    extra_y: &[f64],
+) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let all = || curves.iter().flat_map(|c| c.iter());
+    let span = |values: &mut dyn Iterator<Item = f64>| {
+        values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        })
+    };
+    let (mut x0, mut x1) = span(&mut all().map(|p| p.0));
+    let (mut y0, mut y1) = span(&mut all().map(|p| p.1).chain(extra_y.iter().copied()));
+    if !(x0.is_finite() && x1.is_finite()) {
+        (x0, x1) = (0.0, 1.0);
+    } else if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    if !(y0.is_finite() && y1.is_finite()) {
+        (y0, y1) = (0.0, 1.0);
+    }
+    let pad = ((y1 - y0) * 0.05).max(1e-9);
+    (x0..x1, (y0 - pad)..(y1 + pad))
+}
+
 /// A 900 × 420 line plot with optional horizontal reference lines and their legend.
 pub fn line_svg(
     title: &str,
@@ -214,33 +240,15 @@ pub fn line_svg(
     {
         let root = SVGBackend::with_string(&mut svg, (900, 420)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| draw(&e))?;
-        let (mut x0, mut x1) = points
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                (a.min(p.0), b.max(p.0))
-            });
-        let (mut y0, mut y1) = points
-            .iter()
-            .map(|p| p.1)
-            .chain(bands.iter().map(|b| b.y))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-                (a.min(y), b.max(y))
-            });
-        if !(x0.is_finite() && x1.is_finite()) {
-            (x0, x1) = (0.0, 1.0);
-        } else if x1 <= x0 {
-            x1 = x0 + 1.0;
-        }
-        if !(y0.is_finite() && y1.is_finite()) {
-            (y0, y1) = (0.0, 1.0);
-        }
-        let pad = ((y1 - y0) * 0.05).max(1e-9);
+        let bands_y: Vec<f64> = bands.iter().map(|b| b.y).collect();
+        let (xs, ys) = ranges(&[points], &bands_y);
+        let (x0, x1) = (xs.start, xs.end);
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .build_cartesian_2d(xs, ys)
             .map_err(|e| draw(&e))?;
         chart
             .configure_mesh()
