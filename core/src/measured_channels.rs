@@ -215,6 +215,24 @@ pub fn stage_model_fit(
     let fitted_head_error = validate(rec, head_z, options, &fitted_spine)
         .ok()
         .map(|(v, _)| v.rms_error_ms2);
+    // A fit that ends on a bound or runs out of iterations is reported, but says so: the 4-body model
+    // with scaled springs and dampers does not describe this head signal well.
+    let warnings = if fit.converged {
+        Vec::new()
+    } else {
+        vec![Warning::new(
+            "model_fit_not_converged",
+            format!(
+                "the model fit did not converge (stiffness × {:.3}, damping × {:.3}, within {}–{}): \
+                 the scaled 4-body model does not describe this head signal well; treat the fitted \
+                 figures with care",
+                fit.stiffness_scale,
+                fit.damping_scale,
+                model_fit::SCALE_RANGE.0,
+                model_fit::SCALE_RANGE.1
+            ),
+        )]
+    };
     (
         Some(ModelFitSection {
             fit,
@@ -231,6 +249,70 @@ pub fn stage_model_fit(
                 fitted: fitted_head_error,
             },
         }),
-        Vec::new(),
+        warnings,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assessment::AssessmentOptions;
+    use crate::{Exposure, Recording, SampleRate, Subject};
+
+    /// A seeded broadband seat signal (SplitMix64, uniform in ±1 m/s²).
+    fn seat(n: usize) -> Vec<f32> {
+        let mut state = 7u64;
+        (0..n)
+            .map(|_| {
+                state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = state;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                ((z ^ (z >> 31)) >> 11) as f32 / (1u64 << 53) as f32 * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    fn options() -> AssessmentOptions {
+        let exposure = Exposure::default();
+        let subject = Subject::new(None, None, &exposure).unwrap();
+        let mut o = AssessmentOptions::new(exposure, subject);
+        o.fit_model = true;
+        o
+    }
+
+    #[test]
+    fn a_head_the_model_cannot_describe_is_fitted_with_a_warning() {
+        let rate = SampleRate::new(200.0).unwrap();
+        let z = seat(200 * 60);
+        // |T| = 2 at every frequency: no 4-body model rises and stays there, so the fit runs to a bound.
+        let head: Vec<f32> = z.iter().map(|v| 2.0 * v).collect();
+        let n = z.len();
+        let rec = Recording::new(rate, vec![0.0; n], vec![0.0; n], z)
+            .unwrap()
+            .with_extras(vec![(HEAD_Z, head)])
+            .unwrap();
+        let (section, warnings) = stage_model_fit(&rec, &options(), None, None, None);
+        let section = section.expect("a fit");
+        assert!(!section.fit.converged);
+        assert!(
+            warnings.iter().any(|w| w.code == "model_fit_not_converged"),
+            "{warnings:?}"
+        );
+
+        // The model's own head: a converged fit, no warning.
+        let predicted = crate::head_validation::predicted_head_z_ms2(
+            rec.axis(Axis::Z),
+            rate,
+            options().subject.body_mass(),
+            &SpineOptions::default(),
+        )
+        .unwrap();
+        let mut own = rec.clone();
+        own.take_extras();
+        let own = own.with_extras(vec![(HEAD_Z, predicted)]).unwrap();
+        let (section, warnings) = stage_model_fit(&own, &options(), None, None, None);
+        assert!(section.expect("a fit").fit.converged);
+        assert!(warnings.is_empty(), "{warnings:?}");
+    }
 }

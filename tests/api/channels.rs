@@ -212,6 +212,14 @@ async fn exposure_scenarios_follow_their_laws_and_a_seat_needs_the_floor() {
         "{fit}"
     );
     assert!(f(&fit["fit"]["residual_after"]) <= f(&fit["fit"]["residual_before"]) + 1e-12);
+    assert_eq!(fit["fit"]["converged"], true, "{fit}");
+    let warnings = done["report"]["input"]["warnings"].as_array().unwrap();
+    assert!(
+        !warnings
+            .iter()
+            .any(|w| w["code"] == "model_fit_not_converged"),
+        "{warnings:?}"
+    );
 
     let p = problem(
         what_if(
