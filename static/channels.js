@@ -69,7 +69,7 @@ function renderChannels(report) {
   if (iso) {
     facts.push(...fact("SEAT value (ISO 10326-1, Wk)", h("span", { dataset: { figure: "seat_value_percent" } }, `${fmt(iso.seat_value_percent)} %`)));
     facts.push(...fact("SEAT value (VDV)", `${fmt(iso.seat_value_vdv_percent)} %`));
-    facts.push(...fact("Suspension resonance", iso.resonance_hz == null ? "not found (low coherence)" : `${fmt(iso.resonance_hz)} Hz`));
+    facts.push(...fact("Suspension resonance", iso.resonance_hz == null ? "none in 0.5–20 Hz (a flat curve, or too little coherence)" : `${fmt(iso.resonance_hz)} Hz`));
   }
   if (head) {
     facts.push(...fact("Head r.m.s., measured / predicted", `${fmt(head.rms_measured_ms2)} / ${fmt(head.rms_predicted_ms2)} m/s²`));

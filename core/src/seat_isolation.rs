@@ -15,7 +15,9 @@
 //!   that bin and its two neighbours (equal spacing Δf: f = f_0 + Δf·½(m₋ − m₊)/(m₋ − 2m₀ + m₊), the
 //!   shift clamped to ±Δf/2). None when no bin is coherent enough, or when the largest coherent modulus
 //!   lies on the first or last in-band bin (a curve falling or rising across the whole band has no
-//!   resonance in it).
+//!   resonance in it), or when it stands less than [`RESONANCE_MIN_PROMINENCE`] times above the median
+//!   coherent modulus (a flat curve, such as a rigid seat's, has no resonance either: its largest bin is
+//!   where the estimate's noise happens to peak).
 
 use crate::iso2631_1::WeightedMetrics;
 use crate::iso2631_1::{MIN_SAMPLE_RATE_HZ, MetricsAccumulator, Weighting, design};
@@ -25,6 +27,10 @@ use serde::{Deserialize, Serialize};
 
 /// Least coherence γ² of a bin that may carry the resonance.
 pub const RESONANCE_MIN_COHERENCE: f64 = 0.8;
+
+/// How far the resonance's modulus must stand above the median coherent in-band modulus (a suspension
+/// seat's peak is several times its median; a flat curve's largest bin is within a few per cent of it).
+pub const RESONANCE_MIN_PROMINENCE: f64 = 1.2;
 
 /// One point of a measured transmissibility curve.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
@@ -131,6 +137,16 @@ pub fn resonance_hz(e: &TransferEstimate, min_coherence: f64) -> Option<f64> {
         .filter(|&k| e.coherence[k] >= min_coherence)
         .max_by(|&a, &b| e.h1[a].norm().total_cmp(&e.h1[b].norm()))?;
     if k == first || k == last {
+        return None;
+    }
+    let mut coherent: Vec<f64> = band
+        .iter()
+        .filter(|&&j| e.coherence[j] >= min_coherence)
+        .map(|&j| e.h1[j].norm())
+        .collect();
+    coherent.sort_by(f64::total_cmp);
+    let median = coherent.get(coherent.len() / 2).copied().unwrap_or(0.0);
+    if e.h1[k].norm() < RESONANCE_MIN_PROMINENCE * median {
         return None;
     }
     let (m_lo, m0, m_hi) = (e.h1[k - 1].norm(), e.h1[k].norm(), e.h1[k + 1].norm());
@@ -289,6 +305,7 @@ mod tests {
         let floor = white(&mut Rng::new(3), 40_000, 0.7);
         let r = seat_isolation(fs, &floor, &floor).unwrap();
         assert!((r.seat_value_percent - 100.0).abs() < 1e-9, "{r:?}");
+        assert_eq!(r.resonance_hz, None, "a flat curve has no resonance");
         assert!((r.seat_value_vdv_percent - 100.0).abs() < 1e-9);
         for p in &r.transmissibility {
             assert!(
@@ -296,6 +313,15 @@ mod tests {
                 "{p:?}"
             );
         }
+        // A rigid seat that scales the floor: SEAT is the gain, and still no resonance.
+        let scaled: Vec<f32> = floor.iter().map(|v| 0.6 * v).collect();
+        let r = seat_isolation(fs, &scaled, &floor).unwrap();
+        assert!(
+            (r.seat_value_percent - 60.0).abs() < 1e-4,
+            "{}",
+            r.seat_value_percent
+        );
+        assert_eq!(r.resonance_hz, None, "a flat curve has no resonance");
     }
 
     #[test]
