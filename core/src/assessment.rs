@@ -14,6 +14,7 @@ use crate::activity::ActivityLabel;
 use crate::axes::{Axis, Warning};
 use crate::condition::{self, GravityRemoval};
 use crate::exposure::{Exposure, Subject};
+use crate::fork;
 use crate::irf::{self, IrfParams};
 use crate::iso2631_1::{self, LimitProfile};
 use crate::iso2631_5;
@@ -94,8 +95,18 @@ pub fn assess(
     progress: &mut dyn FnMut(f64),
 ) -> Report {
     let mut warnings = source_warnings;
-    warnings.extend(condition::detect_clipping(&recording));
-    let conditioned = condition::condition(recording, options.gravity_removal);
+    // Each axis' passes (extremes and runs, mean, its removal) run on their own pool threads when
+    // concurrent (crate::fork); every axis is read in order either way.
+    let removal = options.gravity_removal;
+    let prepare = move || {
+        let clipping = condition::detect_clipping(&recording);
+        (clipping, condition::condition(recording, removal))
+    };
+    let (clipping, conditioned) = match options.stages {
+        StageScheduling::Concurrent => fork::on_pool(prepare),
+        StageScheduling::Serial => prepare(),
+    };
+    warnings.extend(clipping);
     warnings.extend(conditioned.warnings);
     let rec = conditioned.recording;
     progress(0.05);
@@ -104,22 +115,26 @@ pub fn assess(
     // (sized to the machine and shared by every assessment in the process, so several jobs never
     // oversubscribe the cores). Each keeps its own warnings, appended below in the serial order, and no
     // stage reads another's result, so the report is the same bit for bit whatever the scheduling.
+    // The spine model is one sequential recurrence, the longest stage: one thread takes it (after the
+    // short 2018 stage) while the other runs ISO 2631-1 and ISO 2631-5, whose axes and halves split
+    // further (crate::fork) so the first thread to finish takes what is left.
     let ((iso2631_1, w1), ((iso2631_5, w5), ((spine_run, w_spine), (iso2631_5_2018, w18)))) =
         match options.stages {
-            StageScheduling::Concurrent => rayon::join(
-                || stage_iso2631_1(&rec, options),
-                || {
-                    rayon::join(
-                        || stage_iso2631_5(&rec, options),
-                        || {
-                            rayon::join(
-                                || stage_spine(&rec, options, series),
-                                || stage_iso2631_5_2018(&rec, options),
-                            )
-                        },
-                    )
-                },
-            ),
+            StageScheduling::Concurrent => {
+                let ((spine, s2018), (s1, s5)) = rayon::join(
+                    || {
+                        let s2018 = stage_iso2631_5_2018(&rec, options);
+                        (stage_spine(&rec, options, series), s2018)
+                    },
+                    || {
+                        rayon::join(
+                            || stage_iso2631_1(&rec, options),
+                            || stage_iso2631_5(&rec, options),
+                        )
+                    },
+                );
+                (s1, (s5, (spine, s2018)))
+            }
             StageScheduling::Serial => (
                 stage_iso2631_1(&rec, options),
                 (

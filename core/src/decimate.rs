@@ -156,6 +156,127 @@ impl Decimator {
     }
 }
 
+/// f32's total order (`f32::total_cmp`) as an integer order: the same map `total_cmp` applies. It is
+/// its own inverse, so [`from_key`] gets the value back.
+#[inline(always)]
+fn key(v: f32) -> i32 {
+    let b = v.to_bits() as i32;
+    b ^ ((((b >> 31) as u32) >> 1) as i32)
+}
+
+fn from_key(k: i32) -> f32 {
+    f32::from_bits((k ^ ((((k >> 31) as u32) >> 1) as i32)) as u32)
+}
+
+/// L signals sampled together (one row per instant), decimated as L [`Decimator`]s would do it, point
+/// for point: the bucket bookkeeping is done once per row and the lanes' extremes are updated without
+/// branches (integer keys of the total order), which the model's 28.8 M rows of an 8-hour day want.
+#[derive(Clone, Debug)]
+pub struct RowDecimator<const L: usize> {
+    n: usize,
+    rate_hz: f64,
+    /// 0 when every row is kept.
+    buckets: usize,
+    bucket: usize,
+    /// First row of the current bucket and the row after its last.
+    start: usize,
+    end: usize,
+    next: usize,
+    /// Per lane: the first minimum's and the last maximum's key and offset from `start`.
+    min_key: [i32; L],
+    min_off: [u32; L],
+    max_key: [i32; L],
+    max_off: [u32; L],
+    out: [SeriesPoints; L],
+}
+
+impl<const L: usize> RowDecimator<L> {
+    pub fn new(n: usize, rate_hz: f64, max_points: usize) -> Self {
+        let max_points = max_points.max(2);
+        let buckets = if n <= max_points { 0 } else { max_points / 2 };
+        Self {
+            n,
+            rate_hz,
+            buckets,
+            bucket: 0,
+            start: 0,
+            end: if buckets == 0 {
+                n
+            } else {
+                bucket_end(0, n, buckets)
+            },
+            next: 0,
+            min_key: [i32::MAX; L],
+            min_off: [0; L],
+            max_key: [i32::MIN; L],
+            max_off: [0; L],
+            out: std::array::from_fn(|_| SeriesPoints::with_capacity(n.min(max_points))),
+        }
+    }
+
+    /// The next row; rows past the declared n are ignored.
+    #[inline]
+    pub fn push(&mut self, row: &[f32; L]) {
+        let i = self.next;
+        if i >= self.n {
+            return;
+        }
+        self.next += 1;
+        if self.buckets == 0 {
+            for (out, &v) in self.out.iter_mut().zip(row) {
+                out.push(i as f64 / self.rate_hz, v);
+            }
+            return;
+        }
+        // A bucket holds at most n / buckets + 1 rows: far below 2^32.
+        let off = (i - self.start) as u32;
+        for l in 0..L {
+            let k = key(row[l]);
+            let lt = k < self.min_key[l];
+            self.min_key[l] = if lt { k } else { self.min_key[l] };
+            self.min_off[l] = if lt { off } else { self.min_off[l] };
+            let ge = k >= self.max_key[l];
+            self.max_key[l] = if ge { k } else { self.max_key[l] };
+            self.max_off[l] = if ge { off } else { self.max_off[l] };
+        }
+        if self.next == self.end {
+            self.flush();
+        }
+    }
+
+    fn flush(&mut self) {
+        if self.next > self.start {
+            for l in 0..L {
+                let extremes = Extremes {
+                    min: (
+                        self.start + self.min_off[l] as usize,
+                        from_key(self.min_key[l]),
+                    ),
+                    max: (
+                        self.start + self.max_off[l] as usize,
+                        from_key(self.max_key[l]),
+                    ),
+                };
+                let (out, rate) = (&mut self.out[l], self.rate_hz);
+                extremes.emit(|i, v| out.push(i as f64 / rate, v));
+            }
+        }
+        self.min_key = [i32::MAX; L];
+        self.max_key = [i32::MIN; L];
+        self.start = self.next;
+        self.bucket += 1;
+        self.end = bucket_end(self.bucket, self.n, self.buckets.max(1));
+    }
+
+    /// Each lane's points; signals that ended early keep what they had.
+    pub fn finish(mut self) -> [SeriesPoints; L] {
+        if self.buckets > 0 && self.next > self.start {
+            self.flush();
+        }
+        self.out
+    }
+}
+
 /// Decimates stored `points` to at most `max_points` (≥ 2) points; fewer points are returned as they are.
 pub fn decimate(points: &SeriesPoints, max_points: usize) -> SeriesPoints {
     let n = points.len();
@@ -228,6 +349,38 @@ mod tests {
                 whole,
                 "n {n}, max {max_points}"
             );
+        }
+    }
+
+    #[test]
+    fn rows_decimate_as_one_decimator_per_lane() {
+        // Ties, both zeros, negative values, a length that ends mid-bucket, and a pass-through length.
+        for (n, max_points, pushed) in [(10_007, 10, 10_007), (12_345, 333, 9_000), (50, 100, 50)] {
+            let lanes: [Vec<f32>; 3] = [
+                (0..n).map(|k| ((k % 13) as f32) - 6.0).collect(),
+                (0..n)
+                    .map(|k| if k % 5 == 0 { -0.0 } else { 0.0 })
+                    .collect(),
+                (0..n).map(|k| ((k as f32) * 0.37).sin() * -3.0).collect(),
+            ];
+            let mut rows = RowDecimator::<3>::new(n, 100.0, max_points);
+            let mut each: Vec<Decimator> = (0..3)
+                .map(|_| Decimator::new(n, 100.0, max_points))
+                .collect();
+            for k in 0..pushed {
+                rows.push(&[lanes[0][k], lanes[1][k], lanes[2][k]]);
+                for (d, lane) in each.iter_mut().zip(&lanes) {
+                    d.push(lane[k]);
+                }
+            }
+            let got = rows.finish();
+            for (l, d) in each.into_iter().enumerate() {
+                let want = d.finish();
+                assert_eq!(got[l].t_s, want.t_s, "lane {l}, n {n}");
+                let bits =
+                    |p: &SeriesPoints| p.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got[l]), bits(&want), "lane {l}, n {n}");
+            }
         }
     }
 

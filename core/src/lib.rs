@@ -17,6 +17,8 @@ pub mod condition;
 pub mod decimate;
 /// Exposure (daily hours, days per year, working life) and subject (age, body mass) inputs, parsed.
 pub mod exposure;
+/// Fork-join inside a stage, concurrent only on rayon's pool.
+pub mod fork;
 /// Seed 000's validation: the 4-body model's predicted head acceleration against a measured one.
 pub mod head_validation;
 /// Reading CSV, telematics JSON and raw f32 recordings into a `Recording`, with located errors.

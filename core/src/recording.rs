@@ -206,6 +206,29 @@ impl Recording {
         Self::new(rate, axes.x, axes.y, axes.z)?.with_extras(extras)
     }
 
+    /// x − c on every sample, c = `seat`'s per axis and `extras`' per extra channel (in [`Self::extras`]
+    /// order, 0 past its end): the mean removal. Clamped to the f32 range, so every sample stays finite
+    /// and nothing needs checking again; in place, split over rayon's pool when on it ([`crate::fork`]).
+    pub(crate) fn subtract(mut self, seat: Xyz<f64>, extras: &[f64]) -> Self {
+        let shift = |c: f64| {
+            move |v: f32| (f64::from(v) - c).clamp(f32::MIN as f64, f32::MAX as f64) as f32
+        };
+        let Xyz { x, y, z } = &mut self.axes;
+        crate::fork::join(
+            || crate::fork::map_in_place(x, &shift(seat.x)),
+            || {
+                crate::fork::join(
+                    || crate::fork::map_in_place(y, &shift(seat.y)),
+                    || crate::fork::map_in_place(z, &shift(seat.z)),
+                )
+            },
+        );
+        for (i, (_, v)) in self.extras.iter_mut().enumerate() {
+            crate::fork::map_in_place(v, &shift(extras.get(i).copied().unwrap_or(0.0)));
+        }
+        self
+    }
+
     /// Applies `f` to every sample of every extra channel, keeping the invariants.
     pub fn try_map_extras(
         mut self,

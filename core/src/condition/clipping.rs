@@ -1,6 +1,6 @@
 //! Clipping: a saturated sensor or logger holds its full-scale value for several samples in a row.
 
-use crate::{Recording, Warning};
+use crate::{Axis, Recording, Warning};
 
 /// Consecutive samples at the extreme that count as a clipped run.
 const MIN_RUN: usize = 5;
@@ -11,60 +11,65 @@ const MIN_EXTREME_MS2: f32 = 0.1;
 /// 0.1 m/s² in magnitude): one `clipping_suspected` warning per axis naming the extreme, the number of
 /// runs and the time of the first. A constant axis gets `constant_axis` instead.
 pub fn detect_clipping(recording: &Recording) -> Vec<Warning> {
-    let mut warnings = Vec::new();
     let period_s = recording.rate().period_s();
-    for (axis, samples) in recording.axes().iter() {
-        let (min, max) = samples
-            .iter()
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
-                (lo.min(v), hi.max(v))
-            });
-        if min == max {
-            if samples.len() >= MIN_RUN {
-                warnings.push(Warning::new(
-                    "constant_axis",
-                    format!(
-                        "axis {axis} is constant at {max} m/s² (a disconnected or stuck sensor?)"
-                    ),
-                ));
-            }
-            continue;
+    let found = crate::fork::per_axis(|axis| axis_clipping(axis, recording.axis(axis), period_s));
+    [found.x, found.y, found.z].into_iter().flatten().collect()
+}
+
+/// One axis: its extremes in one pass, then the runs at both in a second.
+fn axis_clipping(axis: Axis, samples: &[f32], period_s: f64) -> Option<Warning> {
+    let (min, max) = samples
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    if min == max {
+        return (samples.len() >= MIN_RUN).then(|| {
+            Warning::new(
+                "constant_axis",
+                format!("axis {axis} is constant at {max} m/s² (a disconnected or stuck sensor?)"),
+            )
+        });
+    }
+    // [maximum, minimum]; an extreme below MIN_EXTREME_MS2 is never matched (NaN equals nothing).
+    let targets = [max, min].map(|e| {
+        if e.abs() < MIN_EXTREME_MS2 {
+            f32::NAN
+        } else {
+            e
         }
-        let mut parts = Vec::new();
-        let mut first_s = f64::INFINITY;
-        for (extreme, name) in [(max, "maximum"), (min, "minimum")] {
-            if extreme.abs() < MIN_EXTREME_MS2 {
-                continue;
-            }
-            let mut runs = 0usize;
-            let mut run = 0usize;
-            for (i, &v) in samples.iter().enumerate() {
-                if v == extreme {
-                    run += 1;
-                    if run == MIN_RUN {
-                        runs += 1;
-                        first_s = first_s.min((i + 1 - MIN_RUN) as f64 * period_s);
-                    }
-                } else {
-                    run = 0;
+    });
+    let (mut runs, mut run) = ([0usize; 2], [0usize; 2]);
+    let mut first_s = f64::INFINITY;
+    for (i, &v) in samples.iter().enumerate() {
+        for k in 0..2 {
+            if v == targets[k] {
+                run[k] += 1;
+                if run[k] == MIN_RUN {
+                    runs[k] += 1;
+                    first_s = first_s.min((i + 1 - MIN_RUN) as f64 * period_s);
                 }
+            } else {
+                run[k] = 0;
             }
-            if runs > 0 {
-                parts.push(format!("{runs} run(s) at the {name} {extreme} m/s²"));
-            }
-        }
-        if !parts.is_empty() {
-            warnings.push(Warning::new(
-                "clipping_suspected",
-                format!(
-                    "axis {axis}: {} of ≥ {MIN_RUN} consecutive samples, the first at t = {first_s:.3} s: \
-                     the sensor may have saturated",
-                    parts.join(" and ")
-                ),
-            ));
         }
     }
-    warnings
+    let parts: Vec<String> = [(max, "maximum"), (min, "minimum")]
+        .into_iter()
+        .zip(runs)
+        .filter(|&(_, n)| n > 0)
+        .map(|((extreme, name), n)| format!("{n} run(s) at the {name} {extreme} m/s²"))
+        .collect();
+    (!parts.is_empty()).then(|| {
+        Warning::new(
+            "clipping_suspected",
+            format!(
+                "axis {axis}: {} of ≥ {MIN_RUN} consecutive samples, the first at t = {first_s:.3} s: \
+                 the sensor may have saturated",
+                parts.join(" and ")
+            ),
+        )
+    })
 }
 
 #[cfg(test)]

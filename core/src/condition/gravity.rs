@@ -54,11 +54,13 @@ impl GravityRemoval {
 const GRAVITY_BAND: f64 = 0.15;
 
 /// Whole-record mean per axis, x̄ = (1/N) Σ x_i, accumulated in f64.
+/// Each axis is summed in order, on its own thread when on rayon's pool ([`crate::fork`]).
 fn means(recording: &Recording) -> Xyz<f64> {
-    Xyz::from_fn(|axis| {
-        let s = recording.axis(axis);
-        s.iter().map(|&v| f64::from(v)).sum::<f64>() / s.len() as f64
-    })
+    crate::fork::per_axis(|axis| axis_mean(recording.axis(axis)))
+}
+
+fn axis_mean(s: &[f32]) -> f64 {
+    s.iter().map(|&v| f64::from(v)).sum::<f64>() / s.len() as f64
 }
 
 /// Removes the DC offset per axis (or not) and reports a gravity component whatever the mode.
@@ -93,41 +95,16 @@ pub fn condition(recording: Recording, removal: GravityRemoval) -> Conditioned {
         GravityRemoval::Mean => {
             let offsets = mean;
             // Floor and head channels lose their own means too (a DC-coupled floor sensor reads 1 g).
-            let extra_means: Vec<(crate::Channel, f64)> = recording
+            let extra_means: Vec<f64> = recording
                 .extras()
                 .iter()
-                .map(|(c, v)| {
-                    (
-                        *c,
-                        v.iter().map(|&s| f64::from(s)).sum::<f64>() / v.len() as f64,
-                    )
-                })
+                .map(|(_, v)| axis_mean(v))
                 .collect();
-            let recording = recording
-                .try_map_samples(|axis, v| {
-                    // |v − x̄| ≤ 2·max|v| can leave the f32 range only for absurd inputs; clamp keeps
-                    // the result finite so the mapping cannot fail.
-                    (f64::from(v) - offsets.get(axis)).clamp(f32::MIN as f64, f32::MAX as f64)
-                        as f32
-                })
-                .and_then(|r| {
-                    r.try_map_extras(|c, v| {
-                        let mean = extra_means
-                            .iter()
-                            .find(|(e, _)| *e == c)
-                            .map_or(0.0, |(_, m)| *m);
-                        (f64::from(v) - mean).clamp(f32::MIN as f64, f32::MAX as f64) as f32
-                    })
-                });
-            match recording {
-                Ok(recording) => Conditioned {
-                    recording,
-                    offsets_removed_ms2: offsets,
-                    gravity_detected,
-                    warnings,
-                },
-                // Unreachable: lengths are kept and every mapped sample is finite.
-                Err(e) => unreachable!("mean removal keeps the recording invariants: {e}"),
+            Conditioned {
+                recording: recording.subtract(offsets, &extra_means),
+                offsets_removed_ms2: offsets,
+                gravity_detected,
+                warnings,
             }
         }
     }

@@ -134,10 +134,18 @@ impl Bank {
         }
     }
 
-    /// Input position n0 and phase row of every output in turn, without a division per output.
-    fn positions(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        let mut k = 0usize;
-        let (mut n0, mut p) = (0usize, 0u64);
+    /// Input position n0 and phase row of every output from output `k0` on, without a division per
+    /// output (the start is the same integer arithmetic, so a run started at k0 continues exactly as
+    /// one started at 0 would have reached it).
+    fn positions(&self, k0: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let mut k = k0;
+        let (mut n0, mut p) = match self.stepping {
+            Stepping::Rational { num, den } => {
+                let u = k0 as u128 * u128::from(num);
+                ((u / u128::from(den)) as usize, (u % u128::from(den)) as u64)
+            }
+            Stepping::Real { .. } => (0, 0),
+        };
         std::iter::from_fn(move || {
             let here = match self.stepping {
                 Stepping::Rational { num, den } => {
@@ -205,11 +213,31 @@ fn held_window(input: &[f32], start: isize, window: &mut [f32]) {
     }
 }
 
-fn resample_xyz(bank: &Bank, input: Xyz<&[f32]>, out_len: usize) -> Xyz<Vec<f32>> {
-    let mut out = Xyz::from_fn(|_| Vec::with_capacity(out_len));
+/// Outputs below this many are computed in one piece.
+const PIECE: usize = 1 << 16;
+
+/// Outputs `k0..k0 + out.len()` of each axis into `out`, split in halves over rayon's pool when on it
+/// ([`crate::fork`]): each output is the same dot product wherever the split falls.
+fn resample_xyz(bank: &Bank, input: Xyz<&[f32]>, k0: usize, out: Xyz<&mut [f32]>) {
+    let len = out.x.len();
+    if len > PIECE && rayon::current_thread_index().is_some() {
+        let half = len / 2;
+        let Xyz { x, y, z } = out;
+        let ((x0, x1), (y0, y1), (z0, z1)) = (
+            x.split_at_mut(half),
+            y.split_at_mut(half),
+            z.split_at_mut(half),
+        );
+        rayon::join(
+            || resample_xyz(bank, input, k0, Xyz::new(x0, y0, z0)),
+            || resample_xyz(bank, input, k0 + half, Xyz::new(x1, y1, z1)),
+        );
+        return;
+    }
     let mut window = Xyz::from_fn(|_| vec![0f32; bank.width]);
     let w = bank.width;
-    for (n0, p) in bank.positions().take(out_len) {
+    let outputs = out.x.iter_mut().zip(out.y.iter_mut()).zip(out.z.iter_mut());
+    for (((ox, oy), oz), (n0, p)) in outputs.zip(bank.positions(k0)) {
         let row = bank.table.get(p * w..(p + 1) * w).unwrap_or_default();
         let start = (n0 + 1).checked_sub(bank.half);
         let slices = start.and_then(|s| {
@@ -230,11 +258,10 @@ fn resample_xyz(bank: &Bank, input: Xyz<&[f32]>, out_len: usize) -> Xyz<Vec<f32>
                 dot3(row, &window.x, &window.y, &window.z)
             }
         };
-        for (o, y) in [&mut out.x, &mut out.y, &mut out.z].into_iter().zip(ys) {
-            o.push(y.clamp(f32::MIN, f32::MAX));
+        for (o, y) in [ox, oy, oz].into_iter().zip(ys) {
+            *o = y.clamp(f32::MIN, f32::MAX);
         }
     }
-    out
 }
 
 /// Resamples to `target` with the anti-aliasing FIR above; output k is at t = k/f_out.
@@ -249,7 +276,14 @@ pub fn resample(recording: &Recording, target: SampleRate) -> Recording {
     let bank = Bank::new(f_in, f_out);
     let n = recording.len();
     let out_len = (((n - 1) as f64) * f_out / f_in + 1e-9).floor() as usize + 1;
-    let axes = resample_xyz(&bank, Xyz::from_fn(|axis| recording.axis(axis)), out_len);
+    let mut axes = Xyz::from_fn(|_| vec![0f32; out_len]);
+    let Xyz { x, y, z } = &mut axes;
+    resample_xyz(
+        &bank,
+        Xyz::from_fn(|axis| recording.axis(axis)),
+        0,
+        Xyz::new(x.as_mut_slice(), y.as_mut_slice(), z.as_mut_slice()),
+    );
     match Recording::new(target, axes.x, axes.y, axes.z) {
         Ok(r) => r,
         // Unreachable: three equal non-empty lengths of finite (clamped) values.

@@ -10,7 +10,7 @@ use super::report::{AxisExposure, Eu2002_44, HealthGuidance, Iso2631_1Report};
 use super::weighting::{Weighting, design};
 use crate::axes::{Axis, Warning, Xyz};
 use crate::exposure::Exposure;
-use crate::recording::Recording;
+use crate::recording::{Recording, SampleRate};
 
 /// Below this rate the weighting cannot be realised at all (its 12.5 Hz transition would sit near Nyquist).
 pub const MIN_SAMPLE_RATE_HZ: f64 = 20.0;
@@ -204,47 +204,64 @@ fn weigh(recording: &Recording) -> (Xyz<WeightedMetrics>, Xyz<f64>) {
 /// Samples per block of the weighting loop (3 × 512 f64 = 12 KiB, in L1).
 const BLOCK: usize = 512;
 
+/// x and y (one paired cascade) beside z: two independent passes, concurrent on rayon's pool
+/// ([`crate::fork`]); each axis is filtered and summed in the same order either way.
 fn weigh_with(
     recording: &Recording,
-    mut fxy: impl PairFilter,
-    mut fz: impl Filter,
+    fxy: impl PairFilter + Send,
+    fz: impl Filter + Send,
 ) -> (Xyz<WeightedMetrics>, Xyz<f64>) {
-    let fs = recording.rate();
-    let (mut ax, mut ay, mut az) = (
-        MetricsAccumulator::new(fs),
-        MetricsAccumulator::new(fs),
-        MetricsAccumulator::new(fs),
-    );
-    let mut sums = [0.0f64; 3];
     let axes = recording.axes();
+    let fs = recording.rate();
+    let (([mx, my], [sx, sy]), (mz, sz)) = crate::fork::join(
+        || weigh_pair(fs, &axes.x, &axes.y, fxy),
+        || weigh_one(fs, &axes.z, fz),
+    );
+    let n = recording.len() as f64;
+    (Xyz::new(mx, my, mz), Xyz::new(sx / n, sy / n, sz / n))
+}
+
+/// The metrics and the sum of two axes through one paired filter.
+fn weigh_pair(
+    fs: SampleRate,
+    x: &[f32],
+    y: &[f32],
+    mut f: impl PairFilter,
+) -> ([WeightedMetrics; 2], [f64; 2]) {
+    let (mut ax, mut ay) = (MetricsAccumulator::new(fs), MetricsAccumulator::new(fs));
+    let mut sums = [0.0f64; 2];
     // Two short loops per block instead of one long one: each body fits the CPU's reorder window, so
     // consecutive samples' independent filter sections and metric sums overlap.
-    let (mut bx, mut by, mut bz) = ([0.0f64; BLOCK], [0.0f64; BLOCK], [0.0f64; BLOCK]);
-    for ((cx, cy), cz) in axes
-        .x
-        .chunks(BLOCK)
-        .zip(axes.y.chunks(BLOCK))
-        .zip(axes.z.chunks(BLOCK))
-    {
-        let outputs = bx.iter_mut().zip(by.iter_mut()).zip(bz.iter_mut());
-        for (((ox, oy), oz), ((&x, &y), &z)) in outputs.zip(cx.iter().zip(cy).zip(cz)) {
-            let (x, y, z) = (f64::from(x), f64::from(y), f64::from(z));
+    let (mut bx, mut by) = ([0.0f64; BLOCK], [0.0f64; BLOCK]);
+    for (cx, cy) in x.chunks(BLOCK).zip(y.chunks(BLOCK)) {
+        let outputs = bx.iter_mut().zip(by.iter_mut());
+        for ((ox, oy), (&x, &y)) in outputs.zip(cx.iter().zip(cy)) {
+            let (x, y) = (f64::from(x), f64::from(y));
             sums[0] += x;
             sums[1] += y;
-            sums[2] += z;
-            [*ox, *oy] = fxy.step2([x, y]);
-            *oz = fz.step(z);
+            [*ox, *oy] = f.step2([x, y]);
         }
         let len = cx.len();
         ax.push_block(bx.get(..len).unwrap_or_default());
         ay.push_block(by.get(..len).unwrap_or_default());
-        az.push_block(bz.get(..len).unwrap_or_default());
     }
-    let n = recording.len() as f64;
-    (
-        Xyz::new(ax.finish(), ay.finish(), az.finish()),
-        Xyz::new(sums[0] / n, sums[1] / n, sums[2] / n),
-    )
+    ([ax.finish(), ay.finish()], sums)
+}
+
+/// The metrics and the sum of one axis through its filter.
+fn weigh_one(fs: SampleRate, z: &[f32], mut f: impl Filter) -> (WeightedMetrics, f64) {
+    let mut az = MetricsAccumulator::new(fs);
+    let mut sum = 0.0f64;
+    let mut bz = [0.0f64; BLOCK];
+    for cz in z.chunks(BLOCK) {
+        for (oz, &z) in bz.iter_mut().zip(cz) {
+            let z = f64::from(z);
+            sum += z;
+            *oz = f.step(z);
+        }
+        az.push_block(bz.get(..cz.len()).unwrap_or_default());
+    }
+    (az.finish(), sum)
 }
 
 #[cfg(test)]

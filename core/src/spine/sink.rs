@@ -1,7 +1,7 @@
 //! Where the model's per-sample output goes while it runs, so an 8-hour record never holds its series
 //! whole: the service decimates it for plots ([`DecimatingSink`]), the CLI streams it to a CSV file.
 
-use crate::decimate::{Decimator, SeriesPoints};
+use crate::decimate::{RowDecimator, SeriesPoints};
 
 /// The signals of one output row, in order (the `--series` columns without `t_s` and unit suffix).
 pub const SIGNALS: [&str; 7] = [
@@ -35,14 +35,14 @@ pub trait SeriesSink {
 /// Min/max decimation of every signal while the model runs.
 #[derive(Clone, Debug)]
 pub struct DecimatingSink {
-    signals: [Decimator; 7],
+    signals: RowDecimator<7>,
 }
 
 impl DecimatingSink {
     /// For a run of `n` samples at `rate_hz`, keeping at most `max_points` points per signal.
     pub fn new(n: usize, rate_hz: f64, max_points: usize) -> Self {
         Self {
-            signals: std::array::from_fn(|_| Decimator::new(n, rate_hz, max_points)),
+            signals: RowDecimator::new(n, rate_hz, max_points),
         }
     }
 
@@ -50,8 +50,8 @@ impl DecimatingSink {
     pub fn finish(self) -> Vec<(&'static str, SeriesPoints)> {
         SIGNALS
             .iter()
-            .zip(self.signals)
-            .map(|(&name, d)| (name, d.finish()))
+            .zip(self.signals.finish())
+            .map(|(&name, points)| (name, points))
             .collect()
     }
 }
@@ -59,8 +59,6 @@ impl DecimatingSink {
 impl SeriesSink for DecimatingSink {
     #[inline]
     fn push(&mut self, row: &SeriesRow) {
-        for (d, &v) in self.signals.iter_mut().zip(row) {
-            d.push(v);
-        }
+        self.signals.push(row);
     }
 }
