@@ -25,6 +25,7 @@ use object_store::aws::{AmazonS3Builder, AmazonS3ConfigKey};
 use object_store::local::LocalFileSystem;
 use object_store::path::Path;
 use object_store::{ObjectStore, ObjectStoreExt, WriteMultipart};
+use rayon::prelude::*;
 use spinedose_core::{Channel, Recording, RecordingError, SampleRate};
 use std::ops::Range;
 use std::path::PathBuf;
@@ -348,12 +349,10 @@ impl BlobStore {
                 format!("{} samples do not fit in memory", layout.samples),
             )
         })?;
-        let (mut x, mut y, mut z) = (
-            Vec::with_capacity(samples),
-            Vec::with_capacity(samples),
-            Vec::with_capacity(samples),
-        );
-        let mut extra: Vec<Vec<f32>> = extras.iter().map(|_| Vec::with_capacity(samples)).collect();
+        // x, y, z, then the extras in their order.
+        let mut channels: Vec<Vec<f32>> = (0..3 + extras.len())
+            .map(|_| Vec::with_capacity(samples))
+            .collect();
         let windows = layout.windows(READ_WINDOW_BYTES);
         let store = &self.store;
         let key = &key;
@@ -365,46 +364,30 @@ impl BlobStore {
             .buffered(WINDOWS_IN_FLIGHT);
         while let Some((window, got)) = fetched.next().await {
             let got = got.map_err(store_error(key))?;
-            let mut rest: &[u8] = &got;
-            for k in window.chunks {
-                let range = layout.byte_range(k);
-                let len = (range.end - range.start) as usize;
-                if rest.len() < len {
-                    return Err(corrupt(
-                        chunks[k].idx,
-                        format!(
-                            "bytes {}..{}: the store returned {} of its {len} bytes",
-                            range.start,
-                            range.end,
-                            rest.len()
-                        ),
-                    ));
-                }
-                let (bytes, tail) = rest.split_at(len);
-                rest = tail;
-                let crc = crc32c::crc32c(bytes);
-                if crc != chunks[k].crc32c {
-                    return Err(corrupt(
-                        chunks[k].idx,
-                        format!(
-                            "bytes {}..{}: CRC-32C {crc:08x}, recorded {:08x}",
-                            range.start, range.end, chunks[k].crc32c
-                        ),
-                    ));
-                }
-                for sample in bytes.chunks_exact(frame) {
-                    let f = |i: usize| {
-                        f32::from_le_bytes([sample[i], sample[i + 1], sample[i + 2], sample[i + 3]])
-                    };
-                    x.push(f(0));
-                    y.push(f(4));
-                    z.push(f(8));
-                    for (k, v) in extra.iter_mut().enumerate() {
-                        v.push(f(12 + 4 * k));
-                    }
-                }
-            }
+            let expected: Vec<(u32, u32, Range<u64>)> = window
+                .chunks
+                .map(|k| (chunks[k].idx, chunks[k].crc32c, layout.byte_range(k)))
+                .collect();
+            // Checked and split into channels on rayon's pool (both cores), so the async side only
+            // waits, and the next window's read goes on meanwhile.
+            let (back, checked) = tokio::sync::oneshot::channel();
+            rayon::spawn(move || {
+                let checked = decode_window(&got, &expected, frame, &mut channels);
+                let _ = back.send((channels, checked));
+            });
+            let (returned, checked) = checked
+                .await
+                .map_err(|_| corrupt(0, "the decoding task stopped".into()))?;
+            channels = returned;
+            checked.map_err(|(chunk, reason)| corrupt(chunk, reason))?;
         }
+        let mut channels = channels.into_iter();
+        let (x, y, z) = (
+            channels.next().unwrap_or_default(),
+            channels.next().unwrap_or_default(),
+            channels.next().unwrap_or_default(),
+        );
+        let extra: Vec<Vec<f32>> = channels.collect();
         let extras = extras.iter().copied().zip(extra).collect();
         Recording::new(rate, x, y, z)
             .and_then(|r| r.with_extras(extras))
@@ -558,6 +541,64 @@ impl BlobStore {
 }
 
 /// Where each chunk of a recording object lies, from the refs the database holds.
+/// One ranged get's bytes: each chunk's CRC-32C checked (`expected`: index, CRC, byte range in the
+/// object) beside the samples appended to `channels` (one channel per thread), whole frames of `frame`
+/// bytes, x, y, z then the extras. The error names the chunk.
+fn decode_window(
+    got: &[u8],
+    expected: &[(u32, u32, Range<u64>)],
+    frame: usize,
+    channels: &mut [Vec<f32>],
+) -> Result<(), (u32, String)> {
+    let base = expected.first().map_or(0, |(_, _, r)| r.start);
+    let check = || {
+        expected.iter().try_for_each(|(idx, want, range)| {
+            let (start, end) = ((range.start - base) as usize, (range.end - base) as usize);
+            let Some(bytes) = got.get(start..end) else {
+                return Err((
+                    *idx,
+                    format!(
+                        "bytes {}..{}: the store returned {} of its {} bytes",
+                        range.start,
+                        range.end,
+                        got.len().saturating_sub(start),
+                        end - start
+                    ),
+                ));
+            };
+            let crc = crc32c::crc32c(bytes);
+            if crc == *want {
+                Ok(())
+            } else {
+                Err((
+                    *idx,
+                    format!(
+                        "bytes {}..{}: CRC-32C {crc:08x}, recorded {want:08x}",
+                        range.start, range.end
+                    ),
+                ))
+            }
+        })
+    };
+    let end = expected
+        .last()
+        .map_or(0, |(_, _, r)| (r.end - base) as usize);
+    let frames = got.get(..end).unwrap_or(got);
+    let split = || {
+        channels
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, samples)| {
+                samples.extend(frames.chunks_exact(frame).map(|f| {
+                    let b = f.get(4 * c..4 * c + 4).unwrap_or(&[0; 4]);
+                    f32::from_le_bytes([b[0], b[1], b[2], b[3]])
+                }));
+            })
+    };
+    let (checked, ()) = rayon::join(check, split);
+    checked
+}
+
 struct ChunkLayout {
     /// Byte offset of chunk k's start; one more entry, the object's expected size.
     starts: Vec<u64>,
