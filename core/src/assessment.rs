@@ -237,6 +237,9 @@ fn evaluate_iso2631_1(
     }
 }
 
+/// 160 Hz outputs per piece of the streamed resampling (12 MiB for the three axes).
+const RESAMPLE_PIECE: usize = 1 << 20;
+
 /// ISO 2631-5:2004 defines its lumbar models at 160 Hz only: resample to it, and omit the section below it.
 fn evaluate_iso2631_5(
     rec: &Recording,
@@ -258,14 +261,14 @@ fn evaluate_iso2631_5(
         ));
         return None;
     }
-    let resampled;
-    let at_160 = if rec.rate() == model_rate {
-        rec
-    } else {
-        resampled = condition::resample(rec, model_rate);
-        &resampled
-    };
-    match iso2631_5::evaluate(at_160, &options.exposure) {
+    // Resampled a piece at a time straight into the models: the 160 Hz signal (55 MB for 8 hours) is
+    // never held whole.
+    let evaluated = iso2631_5::evaluate_streamed(&options.exposure, |models| {
+        condition::resample_pieces(rec, model_rate, RESAMPLE_PIECE, |x, y, z| {
+            models.push(x, y, z)
+        })
+    });
+    match evaluated {
         Ok(mut section) => {
             section.conventions.gravity_removal = Some(options.gravity_removal.as_str().to_owned());
             section.conventions.resampler = Some(if rec.rate() == model_rate {

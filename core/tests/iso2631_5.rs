@@ -380,6 +380,25 @@ fn streamed_evaluate_equals_the_buffered_chain() {
 }
 
 #[test]
+fn evaluated_in_pieces_equals_evaluated_whole() {
+    let rec = record(160 * 20 + 37);
+    let e = Exposure::default();
+    let whole = iso2631_5::evaluate(&rec, &e).unwrap();
+    for piece in [1, 100, 1601, 10_000] {
+        let pieces = iso2631_5::evaluate_streamed(&e, |models| {
+            let a = rec.axes();
+            for start in (0..rec.len()).step_by(piece) {
+                let end = (start + piece).min(rec.len());
+                models.push(&a.x[start..end], &a.y[start..end], &a.z[start..end]);
+            }
+            rec.len()
+        })
+        .unwrap();
+        assert_eq!(pieces, whole, "pieces of {piece}: bit for bit");
+    }
+}
+
+#[test]
 fn refuses_rates_other_than_160_hz() {
     let rec = Recording::new(
         SampleRate::new(200.0).unwrap(),

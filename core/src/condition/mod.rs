@@ -7,7 +7,7 @@ mod resample;
 
 pub use clipping::detect_clipping;
 pub use gravity::{GravityRemoval, UnknownGravityRemoval, condition};
-pub use resample::resample;
+pub use resample::{resample, resample_pieces};
 
 use crate::{Axis, Recording, Warning, Xyz};
 

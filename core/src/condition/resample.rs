@@ -264,6 +264,11 @@ fn resample_xyz(bank: &Bank, input: Xyz<&[f32]>, k0: usize, out: Xyz<&mut [f32]>
     }
 }
 
+/// ⌊(N − 1)·f_out/f_in⌋ + 1: every output instant within the input's span (N ≥ 1).
+fn output_len(n: usize, f_in: f64, f_out: f64) -> usize {
+    ((n.saturating_sub(1) as f64) * f_out / f_in + 1e-9).floor() as usize + 1
+}
+
 /// Resamples to `target` with the anti-aliasing FIR above; output k is at t = k/f_out.
 ///
 /// Output length: ⌊(N − 1)·f_out/f_in⌋ + 1 (every output instant within the input's span).
@@ -274,8 +279,7 @@ pub fn resample(recording: &Recording, target: SampleRate) -> Recording {
         return recording.clone();
     }
     let bank = Bank::new(f_in, f_out);
-    let n = recording.len();
-    let out_len = (((n - 1) as f64) * f_out / f_in + 1e-9).floor() as usize + 1;
+    let out_len = output_len(recording.len(), f_in, f_out);
     let mut axes = Xyz::from_fn(|_| vec![0f32; out_len]);
     let Xyz { x, y, z } = &mut axes;
     resample_xyz(
@@ -289,6 +293,47 @@ pub fn resample(recording: &Recording, target: SampleRate) -> Recording {
         // Unreachable: three equal non-empty lengths of finite (clamped) values.
         Err(e) => unreachable!("resampling keeps the recording invariants: {e}"),
     }
+}
+
+/// [`resample`] handed out in pieces of at most `piece` outputs per axis, in time order, to `f` (x, y, z of
+/// equal length), so the resampled signal is never held whole; returns the output length. Each output is
+/// the one [`resample`] computes. At the input's own rate the pieces are the input's.
+pub fn resample_pieces(
+    recording: &Recording,
+    target: SampleRate,
+    piece: usize,
+    mut f: impl FnMut(&[f32], &[f32], &[f32]),
+) -> usize {
+    let piece = piece.max(1);
+    let n = recording.len();
+    let axes = recording.axes();
+    if recording.rate().hz() == target.hz() {
+        for start in (0..n).step_by(piece) {
+            let end = (start + piece).min(n);
+            f(
+                &axes.x[start..end],
+                &axes.y[start..end],
+                &axes.z[start..end],
+            );
+        }
+        return n;
+    }
+    let bank = Bank::new(recording.rate().hz(), target.hz());
+    let out_len = output_len(n, recording.rate().hz(), target.hz());
+    let mut buffers = Xyz::from_fn(|_| vec![0f32; piece.min(out_len)]);
+    for k0 in (0..out_len).step_by(piece) {
+        let len = piece.min(out_len - k0);
+        let Xyz { x, y, z } = &mut buffers;
+        let (x, y, z) = (&mut x[..len], &mut y[..len], &mut z[..len]);
+        resample_xyz(
+            &bank,
+            Xyz::from_fn(|axis| recording.axis(axis)),
+            k0,
+            Xyz::new(&mut *x, &mut *y, &mut *z),
+        );
+        f(x, y, z);
+    }
+    out_len
 }
 
 #[cfg(test)]
@@ -390,6 +435,33 @@ mod tests {
             let ratio = rms(out.axis(crate::Axis::X), 40) / (0.5f64).sqrt();
             let db = 20.0 * ratio.log10();
             assert!(db <= -40.0, "{f} Hz from {f_in} Hz: {db:.1} dB");
+        }
+    }
+
+    #[test]
+    fn pieces_concatenate_to_the_whole_resampling() {
+        let input = sine_recording(1000.0, 13.0, 0.3, 3.0);
+        for target in [160.0, 1000.0] {
+            let whole = resample(&input, SampleRate::new(target).unwrap());
+            for piece in [1, 7, 333, 100_000] {
+                let mut got = Xyz::from_fn(|_| Vec::new());
+                let mut sizes = Vec::new();
+                let n = resample_pieces(
+                    &input,
+                    SampleRate::new(target).unwrap(),
+                    piece,
+                    |x, y, z| {
+                        sizes.push(x.len());
+                        assert!(x.len() == y.len() && y.len() == z.len());
+                        got.x.extend_from_slice(x);
+                        got.y.extend_from_slice(y);
+                        got.z.extend_from_slice(z);
+                    },
+                );
+                assert_eq!(n, whole.len(), "{target} Hz by {piece}");
+                assert!(sizes.iter().all(|&s| s <= piece && s > 0), "{sizes:?}");
+                assert_eq!(&got, whole.axes(), "{target} Hz by {piece}: bit for bit");
+            }
         }
     }
 

@@ -18,6 +18,7 @@ pub mod risk;
 pub mod rnn;
 pub mod sdof;
 mod stream;
+pub use stream::Models;
 
 pub use dose::{
     ExposureCondition, M_MPA_PER_MS2, SixthPowerNorm, combine_daily_doses, daily_dose_ms2,
@@ -178,6 +179,29 @@ pub fn evaluate(
     let t_m_s = recording_160hz.duration_s();
     let t_d_s = exposure.daily_exposure_s();
     let axes = stream::axis_doses(recording_160hz.axes(), t_d_s, t_m_s);
+    report(axes, exposure, t_m_s)
+}
+
+/// [`evaluate`] on a 160 Hz signal that arrives in pieces: `feed` pushes every piece, in time order,
+/// into the models it is given (so the signal is never held whole) and returns the number of samples
+/// N it pushed; t_m = N / 160 Hz.
+pub fn evaluate_streamed(
+    exposure: &Exposure,
+    feed: impl FnOnce(&mut Models) -> usize,
+) -> Result<Iso2631_5Report, Iso2631_5Error> {
+    let mut models = Models::new();
+    let samples_160hz = feed(&mut models);
+    let t_m_s = samples_160hz as f64 / MODEL_RATE_HZ;
+    let axes = models.finish(exposure.daily_exposure_s(), t_m_s);
+    report(axes, exposure, t_m_s)
+}
+
+fn report(
+    axes: Xyz<AxisDose>,
+    exposure: &Exposure,
+    t_m_s: f64,
+) -> Result<Iso2631_5Report, Iso2631_5Error> {
+    let t_d_s = exposure.daily_exposure_s();
     let s_ed = s_ed_mpa(Xyz::new(
         axes.x.daily_dose_ms2,
         axes.y.daily_dose_ms2,
