@@ -230,6 +230,8 @@ impl<const L: usize> RowDecimator<L> {
         }
         // A bucket holds at most n / buckets + 1 rows: far below 2^32.
         let off = (i - self.start) as u32;
+        // One index over the five per-lane arrays keeps the lanes in step, which the compiler vectorises.
+        #[allow(clippy::needless_range_loop)]
         for l in 0..L {
             let k = key(row[l]);
             let lt = k < self.min_key[l];
