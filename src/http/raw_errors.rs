@@ -7,7 +7,7 @@
 
 use super::error::raw_problem;
 use axum::http::StatusCode;
-use std::io;
+use std::io::{self, IoSlice};
 use std::pin::Pin;
 use std::task::{Context, Poll, ready};
 use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
@@ -53,6 +53,9 @@ fn automatic_error(buf: &[u8]) -> Option<StatusCode> {
     }
     StatusCode::from_u16(status).ok()
 }
+
+/// hyper's bare error heads are a status line, content-length, date and perhaps connection: under 200 bytes.
+const MAX_BARE_HEAD: usize = 512;
 
 fn response_bytes(status: StatusCode) -> Vec<u8> {
     let body = raw_problem(status);
@@ -125,10 +128,31 @@ impl<T: AsyncWrite + Unpin> AsyncWrite for ProblemIo<T> {
         Pin::new(&mut self.inner).poll_shutdown(cx)
     }
 
-    /// Not vectored: hyper then flattens each response head into one write, which [`automatic_error`]
-    /// can recognise.
+    /// A response's head and body go out as they are (the body is not copied into hyper's buffer first);
+    /// a write short enough to be one of hyper's bare error heads is joined to be recognised.
+    fn poll_write_vectored(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        bufs: &[IoSlice<'_>],
+    ) -> Poll<io::Result<usize>> {
+        let total: usize = bufs.iter().map(|b| b.len()).sum();
+        if self.pending.is_some() {
+            ready!(self.drain(cx))?;
+            return Poll::Ready(Ok(total));
+        }
+        if total <= MAX_BARE_HEAD {
+            let joined: Vec<u8> = bufs.iter().flat_map(|b| b.iter().copied()).collect();
+            if let Some(status) = automatic_error(&joined) {
+                self.pending = Some((response_bytes(status), 0));
+                ready!(self.drain(cx))?;
+                return Poll::Ready(Ok(total));
+            }
+        }
+        Pin::new(&mut self.inner).poll_write_vectored(cx, bufs)
+    }
+
     fn is_write_vectored(&self) -> bool {
-        false
+        self.inner.is_write_vectored()
     }
 }
 
