@@ -13,7 +13,7 @@ use crate::http::request_limits::{RequestLimits, bound_requests};
 use crate::http::server::{ConnectionLimits, serve};
 use crate::http::tenant_limits::spawn_refresher;
 use crate::http::upload_slots::UploadSlots;
-use crate::http::{ApiContext, static_files};
+use crate::http::{ApiContext, ApiShared, static_files};
 use crate::jobs::queue::Queue;
 use crate::jobs::worker::{Compute, WorkerContext, core_compute, spawn_pool};
 use crate::node::NodeIdentity;
@@ -147,7 +147,7 @@ impl Application {
         let notify = Arc::new(Notify::new());
         let webhook_client = crate::webhooks::delivery::client(&config.webhook_delivery())
             .map_err(|e| StartError::WebhookClient(e.to_string()))?;
-        let ctx = ApiContext {
+        let ctx = ApiContext::new(ApiShared {
             store: store.clone(),
             config: config.clone(),
             jobs_notify: notify.clone(),
@@ -156,7 +156,7 @@ impl Application {
             uploads: UploadSlots::new(config.max_uploads, config.max_uploads_per_tenant),
             tenant_limits,
             rate_limiter: Arc::new(RateLimiter::new()),
-        };
+        });
         let limits_refresher = ctx.clone();
         let limits = RequestLimits {
             body_idle: config.body_idle_timeout(),
