@@ -209,7 +209,7 @@ async fn a_tenant_with_max_queued_jobs_waiting_gets_429_but_its_repeats_their_fi
     assert_eq!(r.status(), 202);
 
     // `tenants show` counts the same jobs from the database.
-    let out = cli(&app, &["show", "default", "--tenant-max-queued", "1"]);
+    let out = cli(&app, &["show", "default", "--tenant-max-queued", "1"]).await;
     assert!(
         out.status.success(),
         "{}",
@@ -357,15 +357,22 @@ async fn uploads_past_the_stored_bytes_quota_are_refused_and_leave_the_stored_da
 }
 
 /// Runs `spinedose tenants ARGS` on the test's database.
-fn cli(app: &TestApp, args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_spinedose"))
+/// `spinedose tenants ARGS` against the app's database. The child runs on the blocking pool: the app's
+/// server shares this test's one runtime thread, and a transaction it holds across an await must be able
+/// to finish while the command waits for the write lock (blocking the thread here stalled it until the
+/// command's 10 s busy timeout gave up, "database is locked").
+async fn cli(app: &TestApp, args: &[&str]) -> std::process::Output {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_spinedose"));
+    command
         .arg("tenants")
         .args(args)
         .arg("--data-dir")
         .arg(app.data_dir.path())
         .arg("--database-url")
-        .arg(app.database_url())
-        .output()
+        .arg(app.database_url());
+    tokio::task::spawn_blocking(move || command.output())
+        .await
+        .expect("the command's thread")
         .expect("spinedose runs")
 }
 
@@ -396,7 +403,8 @@ async fn set_limits_from_the_command_line_holds_on_the_running_server_within_5_s
     let out = cli(
         &app,
         &["set-limits", "default", "--requests-per-minute", "5"],
-    );
+    )
+    .await;
     assert!(
         out.status.success(),
         "{}",
@@ -413,7 +421,7 @@ async fn set_limits_from_the_command_line_holds_on_the_running_server_within_5_s
     assert!(refused >= 1, "no 429 under a 5-a-minute limit");
 
     // `show` reports the tenant's own rate, the defaults, and its stored bytes (12 a sample).
-    let out = cli(&app, &["show"]);
+    let out = cli(&app, &["show"]).await;
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let row: Vec<&str> = text
@@ -439,7 +447,8 @@ async fn set_limits_from_the_command_line_holds_on_the_running_server_within_5_s
     let out = cli(
         &app,
         &["set-limits", "default", "--requests-per-minute", "default"],
-    );
+    )
+    .await;
     assert!(out.status.success());
     until_quota(&app, 6000).await;
     app.stop().await;
