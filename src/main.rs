@@ -11,7 +11,7 @@ const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
 
 fn main() -> ExitCode {
     // Freed pages go back to the system at once, not after mimalloc's default 10 ms that only pass on a
-    // later allocation: without it an idle server kept an 8-hour upload's 450 MiB (80 MiB with it, 44 MiB
+    // later allocation: without it an idle server kept an 8-hour upload's 450 MiB (70 MiB with it, 44 MiB
     // with glibc's malloc), and a cached GET loses none of mimalloc's gain.
     // SAFETY: sets one option's value; mimalloc reads its options atomically, from any thread.
     unsafe { libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, 0) };

@@ -89,6 +89,24 @@ impl<T: AsyncWrite + Unpin> ProblemIo<T> {
     }
 }
 
+impl<T: AsyncWrite + Unpin> ProblemIo<T> {
+    /// The answer to a write of `len` bytes whose contents are `bytes` (`None`: too long to be a bare head)
+    /// when it is, or continues, a replaced response; `None` when it goes to the socket as it is.
+    fn replace_bare_error(
+        &mut self,
+        cx: &mut Context<'_>,
+        bytes: Option<&[u8]>,
+        len: usize,
+    ) -> Option<Poll<io::Result<usize>>> {
+        if self.pending.is_none() {
+            let status = automatic_error(bytes?)?;
+            self.pending = Some((response_bytes(status), 0));
+        }
+        // hyper retries the same bytes after a Pending: they are the response being replaced.
+        Some(self.drain(cx).map_ok(|()| len))
+    }
+}
+
 impl<T: AsyncRead + Unpin> AsyncRead for ProblemIo<T> {
     fn poll_read(
         mut self: Pin<&mut Self>,
@@ -105,15 +123,8 @@ impl<T: AsyncWrite + Unpin> AsyncWrite for ProblemIo<T> {
         cx: &mut Context<'_>,
         buf: &[u8],
     ) -> Poll<io::Result<usize>> {
-        if self.pending.is_some() {
-            // hyper retries the same bytes after a Pending: they are the response being replaced.
-            ready!(self.drain(cx))?;
-            return Poll::Ready(Ok(buf.len()));
-        }
-        if let Some(status) = automatic_error(buf) {
-            self.pending = Some((response_bytes(status), 0));
-            ready!(self.drain(cx))?;
-            return Poll::Ready(Ok(buf.len()));
+        if let Some(replaced) = self.replace_bare_error(cx, Some(buf), buf.len()) {
+            return replaced;
         }
         Pin::new(&mut self.inner).poll_write(cx, buf)
     }
@@ -136,17 +147,10 @@ impl<T: AsyncWrite + Unpin> AsyncWrite for ProblemIo<T> {
         bufs: &[IoSlice<'_>],
     ) -> Poll<io::Result<usize>> {
         let total: usize = bufs.iter().map(|b| b.len()).sum();
-        if self.pending.is_some() {
-            ready!(self.drain(cx))?;
-            return Poll::Ready(Ok(total));
-        }
-        if total <= MAX_BARE_HEAD {
-            let joined: Vec<u8> = bufs.iter().flat_map(|b| b.iter().copied()).collect();
-            if let Some(status) = automatic_error(&joined) {
-                self.pending = Some((response_bytes(status), 0));
-                ready!(self.drain(cx))?;
-                return Poll::Ready(Ok(total));
-            }
+        let joined: Option<Vec<u8>> =
+            (total <= MAX_BARE_HEAD).then(|| bufs.iter().flat_map(|b| b.iter().copied()).collect());
+        if let Some(replaced) = self.replace_bare_error(cx, joined.as_deref(), total) {
+            return replaced;
         }
         Pin::new(&mut self.inner).poll_write_vectored(cx, bufs)
     }
