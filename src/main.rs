@@ -1,19 +1,43 @@
 use clap::Parser;
 use std::process::ExitCode;
+use std::time::Duration;
 
 /// mimalloc for the service's many small per-request blocks on both cores (Cargo.toml says why).
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-/// `mi_option_purge_delay` in mimalloc.h's `mi_option_e` (15 in its v2 and v3 headers; the crate names no
-/// constant for it).
-const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
+/// How often a server hands freed memory back to the system (see [`purge_while_idle`]).
+const PURGE_EVERY: Duration = Duration::from_secs(1);
 
 fn main() -> ExitCode {
-    // Freed pages go back to the system at once, not after mimalloc's default 10 ms that only pass on a
-    // later allocation: without it an idle server kept an 8-hour upload's 450 MiB (70 MiB with it, 44 MiB
-    // with glibc's malloc), and a cached GET loses none of mimalloc's gain.
-    // SAFETY: sets one option's value; mimalloc reads its options atomically, from any thread.
-    unsafe { libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, 0) };
-    spinedose::cli::run(spinedose::cli::Cli::parse())
+    let cli = spinedose::cli::Cli::parse();
+    if matches!(cli.command, spinedose::cli::Command::Serve(_)) {
+        purge_while_idle();
+    }
+    spinedose::cli::run(cli)
+}
+
+/// mimalloc keeps freed pages for its purge delay (1 s) and purges them only from a later allocation
+/// call, so an idle server would keep an 8-hour upload's 450 MiB. A thread of its own asks every second
+/// for the expired ones: the idle server returns to ~70 MiB within two seconds, while pages freed and
+/// reused within a second (a request's, a job's buffers) stay mapped. Returning every page at once
+/// (purge delay 0) did the same for the idle server but made each fresh block a page fault, which costs
+/// 0.75 s per GiB on this kind of VM (a third of an upload's kernel time).
+fn purge_while_idle() {
+    let spawned = std::thread::Builder::new()
+        .name("spinedose-purge".into())
+        .spawn(|| {
+            // mimalloc collects through the calling thread's heap: one allocation sets it up.
+            let _warm = std::hint::black_box(vec![0u8; 64]);
+            loop {
+                std::thread::sleep(PURGE_EVERY);
+                // SAFETY: mi_collect takes no pointer and may be called from any thread.
+                unsafe { libmimalloc_sys::mi_collect(false) };
+            }
+        });
+    if let Err(e) = spawned {
+        eprintln!(
+            "warning: no memory purge thread ({e}); freed memory returns to the system later"
+        );
+    }
 }

@@ -96,13 +96,11 @@ fn audited(method: &Method, route: &str, query: Option<&str>) -> Option<AuditAct
 
 /// Records the audited requests that succeeded (a route layer: the matched route is known).
 pub async fn audit_trail(State(ctx): State<ApiContext>, request: Request, next: Next) -> Response {
-    let route = request
+    // Borrowed: most requests are not audited, and this runs before every handler.
+    let action = request
         .extensions()
         .get::<MatchedPath>()
-        .map(|p| p.as_str().to_owned());
-    let action = route
-        .as_deref()
-        .and_then(|r| audited(request.method(), r, request.uri().query()));
+        .and_then(|r| audited(request.method(), r.as_str(), request.uri().query()));
     let Some(action) = action else {
         return next.run(request).await;
     };

@@ -3,10 +3,11 @@
 use super::ApiContext;
 use super::error::{ApiError, DocumentedBody, Missing, Problem};
 use axum::extract::{MatchedPath, Request, State};
-use axum::http::{HeaderValue, StatusCode, header};
+use axum::http::{HeaderValue, Method, StatusCode, header};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use axum::{Extension, Json};
+use metrics::SharedString;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -145,14 +146,75 @@ pub async fn track_latency(request: Request, next: Next) -> Response {
         .extensions()
         .get::<MatchedPath>()
         .map_or_else(|| "unmatched".to_owned(), |p| p.as_str().to_owned());
-    let method = request.method().to_string();
+    let method = method_label(request.method());
     let response = next.run(request).await;
     metrics::histogram!(
         "http_request_duration_seconds",
         "method" => method,
         "route" => route,
-        "status" => response.status().as_u16().to_string(),
+        "status" => status_label(response.status()),
     )
     .record(started.elapsed().as_secs_f64());
     response
+}
+
+/// The method as a label, without an allocation for the methods the API routes.
+fn method_label(method: &Method) -> SharedString {
+    let known = [
+        Method::GET,
+        Method::POST,
+        Method::PUT,
+        Method::PATCH,
+        Method::DELETE,
+        Method::HEAD,
+        Method::OPTIONS,
+    ];
+    const NAMES: [&str; 7] = ["GET", "POST", "PUT", "PATCH", "DELETE", "HEAD", "OPTIONS"];
+    match known.iter().position(|m| m == method) {
+        Some(i) => SharedString::const_str(NAMES[i]),
+        None => SharedString::from(method.to_string()),
+    }
+}
+
+/// The status code as a label, without an allocation for the codes the API answers most.
+fn status_label(status: StatusCode) -> SharedString {
+    const COMMON: [(u16, &str); 8] = [
+        (200, "200"),
+        (201, "201"),
+        (202, "202"),
+        (204, "204"),
+        (304, "304"),
+        (401, "401"),
+        (404, "404"),
+        (429, "429"),
+    ];
+    match COMMON.iter().find(|(code, _)| *code == status.as_u16()) {
+        Some((_, name)) => SharedString::const_str(name),
+        None => SharedString::from(status.as_u16().to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_spell_the_method_and_the_code() {
+        for m in [
+            "GET", "POST", "PUT", "PATCH", "DELETE", "HEAD", "OPTIONS", "PROPFIND",
+        ] {
+            let Ok(method) = Method::from_bytes(m.as_bytes()) else {
+                panic!("{m} is a method");
+            };
+            assert_eq!(&*method_label(&method), m);
+        }
+        for code in [
+            200, 201, 202, 204, 304, 400, 401, 404, 413, 422, 429, 500, 503,
+        ] {
+            let Ok(status) = StatusCode::from_u16(code) else {
+                panic!("{code} is a status");
+            };
+            assert_eq!(&*status_label(status), code.to_string());
+        }
+    }
 }
