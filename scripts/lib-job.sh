@@ -5,7 +5,8 @@
 measure_job() {
   local url=$1 auth=$2 rec=$3 pid=$4 start end aid status="" rss_idle
   rss() { awk -v k="$1" '$1 == k":" { printf "%.0f", $2 / 1024 }' "/proc/$pid/status"; }
-  sleep 1
+  # The server hands freed memory back within two seconds (src/main.rs): the idle figure is after that.
+  sleep 3
   echo 5 > "/proc/$pid/clear_refs"
   rss_idle=$(rss VmRSS)
   start=$(date +%s.%N)
