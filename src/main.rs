@@ -19,10 +19,10 @@ fn main() -> ExitCode {
 
 /// mimalloc keeps freed pages for its purge delay (1 s) and purges them only from a later allocation
 /// call, so an idle server would keep an 8-hour upload's 450 MiB. A thread of its own asks every second
-/// for the expired ones: the idle server returns to ~70 MiB within two seconds, while pages freed and
-/// reused within a second (a request's, a job's buffers) stay mapped. Returning every page at once
-/// (purge delay 0) did the same for the idle server but made each fresh block a page fault, which costs
-/// 0.75 s per GiB on this kind of VM (a third of an upload's kernel time).
+/// for the expired ones: after an 8-hour upload and its job the idle server is back at about 90 MiB
+/// within three seconds, while pages freed and reused within a second (a request's, a job's buffers) stay
+/// mapped. Returning every page at once (purge delay 0) did the same for the idle server but made each
+/// fresh block a page fault, which costs 0.75 s per GiB on this kind of VM (12 % of an upload's CPU).
 fn purge_while_idle() {
     let spawned = std::thread::Builder::new()
         .name("spinedose-purge".into())
