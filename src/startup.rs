@@ -5,7 +5,7 @@
 use crate::config::ServeConfig;
 use crate::http::audit::audit_trail;
 use crate::http::error::{panic_response, render_problems};
-use crate::http::headers::security_headers;
+use crate::http::headers::SecurityHeadersLayer;
 use crate::http::openapi::{api_router, ops_router};
 use crate::http::ops::track_latency;
 use crate::http::rate_limit::{RateLimiter, rate_limit};
@@ -310,7 +310,7 @@ pub fn router(ctx: ApiContext, max_upload_bytes: usize, limits: RequestLimits) -
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(middleware::from_fn_with_state(limits, bound_requests))
         .layer(middleware::from_fn(render_problems))
-        .layer(middleware::from_fn(security_headers))
+        .layer(SecurityHeadersLayer)
         .layer(
             TraceLayer::new_for_http().make_span_with(|request: &Request<_>| {
                 let request_id = request
@@ -333,7 +333,7 @@ fn ops_only_router(ctx: ApiContext, limits: RequestLimits) -> Router {
         .layer(CatchPanicLayer::custom(panic_response))
         .layer(middleware::from_fn_with_state(limits, bound_requests))
         .layer(middleware::from_fn(render_problems))
-        .layer(middleware::from_fn(security_headers))
+        .layer(SecurityHeadersLayer)
 }
 
 /// Resolves on SIGTERM or ctrl-c.

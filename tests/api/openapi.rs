@@ -73,6 +73,17 @@ async fn security_headers_and_the_metrics_token() {
         assert_eq!(h["x-content-type-options"], "nosniff", "{path}");
         assert_eq!(h["referrer-policy"], "no-referrer", "{path}");
     }
+    // Swagger UI's inline bootstrap: framing and sniffing rules, no script policy.
+    for path in ["/docs/", "/docs/no-such-file"] {
+        let r = app.get(path).send().await.unwrap();
+        let h = r.headers();
+        assert_eq!(
+            h["content-security-policy"], "frame-ancestors 'none'",
+            "{path}"
+        );
+        assert_eq!(h["x-frame-options"], "DENY", "{path}");
+        assert_eq!(h["x-content-type-options"], "nosniff", "{path}");
+    }
     let plain = app.client.get(app.url("/metrics")).send().await.unwrap();
     assert_eq!(plain.status(), 401);
     let wrong = app
