@@ -26,8 +26,11 @@ if [ ! -x /usr/bin/time ]; then
   echo "bench-e2e: /usr/bin/time is missing (Debian's package \`time\`; scripts/install-test-deps.sh installs it)" >&2
   exit 1
 fi
-cargo build --release --bin spinedose --example gen_day --example loadgen
-BIN="$TARGET/release/spinedose"
+# The server and the command as deployed (the Dockerfile's `dist` profile: release plus fat LTO, Cargo.toml);
+# the generators need no more than release.
+cargo build --profile dist --bin spinedose
+cargo build --release --example gen_day --example loadgen
+BIN="$TARGET/dist/spinedose"
 work=$(mktemp -d)
 server=""
 trap '[ -n "$server" ] && kill "$server" 2>/dev/null; rm -rf "$work"' EXIT
