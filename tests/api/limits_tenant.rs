@@ -535,9 +535,12 @@ async fn one_tenants_burst_does_not_refuse_or_slow_another_tenants_requests() {
     assert!(passed <= bound, "A passed {passed} (bound {bound})");
     assert!(refused >= 200 - 60, "A refused {refused}");
     eprintln!("A: {passed} passed, {refused} refused; B's p50 {during:?} during, {alone:?} alone");
-    // B was never refused, and not slowed beyond a generous ratio.
+    // B was never refused, and not held back by A's bucket. During a wave B's request waits in the same
+    // 2-core queue as up to 200 of A's (a debug build, with the rest of the suite running beside it: a p50
+    // of 28 ms was seen once in CI); a limiter that made B wait on A's bucket would take seconds (it refills
+    // one a second), so 100 ms of slack still tells the two apart.
     assert!(
-        during <= alone * 5 + Duration::from_millis(25),
+        during <= alone * 5 + Duration::from_millis(100),
         "B's p50 {during:?} during A's burst against {alone:?} alone"
     );
     app.stop().await;
