@@ -160,20 +160,17 @@ pub async fn track_latency(request: Request, next: Next) -> Response {
 
 /// The method as a label, without an allocation for the methods the API routes.
 fn method_label(method: &Method) -> SharedString {
-    let known = [
-        Method::GET,
-        Method::POST,
-        Method::PUT,
-        Method::PATCH,
-        Method::DELETE,
-        Method::HEAD,
-        Method::OPTIONS,
-    ];
-    const NAMES: [&str; 7] = ["GET", "POST", "PUT", "PATCH", "DELETE", "HEAD", "OPTIONS"];
-    match known.iter().position(|m| m == method) {
-        Some(i) => SharedString::const_str(NAMES[i]),
-        None => SharedString::from(method.to_string()),
-    }
+    let name = match *method {
+        Method::GET => "GET",
+        Method::POST => "POST",
+        Method::PUT => "PUT",
+        Method::PATCH => "PATCH",
+        Method::DELETE => "DELETE",
+        Method::HEAD => "HEAD",
+        Method::OPTIONS => "OPTIONS",
+        _ => return SharedString::from(method.to_string()),
+    };
+    SharedString::const_str(name)
 }
 
 /// The status code as a label, without an allocation for the codes the API answers most.
