@@ -44,8 +44,12 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "csv|json|raw-f32le|wav", value_parser = named::<Format>(&["csv", "json", "raw-f32le", "wav"]))]
     pub format: Option<Format>,
     /// Units of the samples; from the header or JSON `units` when absent, else m/s² (with a warning).
-    #[arg(long, value_name = "m/s2|g|mg", value_parser = named::<Units>(&["m/s2", "g", "mg"]))]
+    /// Units that contradict the file's own (a `_g` header, a `units=` comment) are refused.
+    #[arg(long, value_name = "m/s2|g|mg", value_parser = named::<Units>(&["m/s2", "m/s^2", "g", "mg"]))]
     pub units: Option<Units>,
+    /// Take --units even where the file names other units (the report warns `units_overridden`).
+    #[arg(long, requires = "units")]
+    pub units_override: bool,
     /// Sample rate in Hz, for files without a time column and for raw binary.
     #[arg(long, value_name = "HZ")]
     pub sample_rate: Option<f64>,
@@ -74,28 +78,27 @@ pub struct AnalyzeArgs {
     /// What this recording stands for in the operator's day (e.g. "loader"); repeated in the report.
     #[arg(long, value_name = "LABEL")]
     pub activity: Option<String>,
-    /// Exposure days per year N (ISO 2631-5 R).
-    #[arg(long, value_name = "DAYS", default_value_t = Exposure::default().days_per_year())]
-    pub days_per_year: f64,
-    /// Age at the start of exposure b, years (ISO 2631-5 R).
-    #[arg(long, value_name = "YEARS", default_value_t = Exposure::default().age_start_years())]
-    pub age_start: f64,
-    /// Whole years of exposure n (ISO 2631-5 R).
-    #[arg(long, value_name = "YEARS", default_value_t = f64::from(Exposure::default().exposure_years()))]
-    pub exposure_years: f64,
+    /// Exposure days per year N (ISO 2631-5 R) [default: 240].
+    #[arg(long, value_name = "DAYS")]
+    pub days_per_year: Option<f64>,
+    /// Age at the start of exposure b, years (ISO 2631-5 R) [default: 20].
+    #[arg(long, value_name = "YEARS")]
+    pub age_start: Option<f64>,
+    /// Whole years of exposure n (ISO 2631-5 R) [default: 45].
+    #[arg(long, value_name = "YEARS")]
+    pub exposure_years: Option<f64>,
     /// The operator's age for the IRF's σ_u(age), years [default: age-start + exposure-years].
     #[arg(long, value_name = "YEARS")]
     pub age: Option<f64>,
-    /// The operator's sex: ISO 2631-5:2018 Annex C's reference male or female.
-    #[arg(long, value_name = "male|female", default_value_t = Sex::default(),
-          value_parser = named::<Sex>(&Sex::NAMES))]
-    pub sex: Sex,
+    /// The operator's sex: ISO 2631-5:2018 Annex C's reference male or female [default: male].
+    #[arg(long, value_name = "male|female", value_parser = named::<Sex>(&Sex::NAMES))]
+    pub sex: Option<Sex>,
     /// ISO 2631-5:2018 constants as JSON (the reference values when absent; see `spinedose constants-2018`).
     #[arg(long, value_name = "FILE.json")]
     pub iso2631_5_2018_constants: Option<PathBuf>,
-    /// The operator's body mass in kg (scales the spine model).
-    #[arg(long, value_name = "KG", default_value_t = spinedose_core::BodyMass::DEFAULT_KG)]
-    pub body_mass_kg: f64,
+    /// The operator's body mass in kg (scales the spine model) [default: 75].
+    #[arg(long, value_name = "KG")]
+    pub body_mass_kg: Option<f64>,
     /// Integrator of the spine model: classical RK4 (sub-stepped to h ≤ 1 ms) or the exact first-order-hold step.
     #[arg(long, value_name = "rk4|exact", default_value_t = Integrator::default(),
           value_parser = named::<Integrator>(Integrator::NAMES))]
@@ -139,14 +142,14 @@ impl AnalyzeArgs {
             exposure: ExposureInput {
                 daily_exposure_h: Some(self.daily_exposure_h),
                 activity: self.activity.clone(),
-                days_per_year: Some(self.days_per_year),
-                age_start_years: Some(self.age_start),
-                exposure_years: Some(self.exposure_years),
+                days_per_year: self.days_per_year,
+                age_start_years: self.age_start,
+                exposure_years: self.exposure_years,
             },
             subject: SubjectInput {
                 age_years: self.age,
-                body_mass_kg: Some(self.body_mass_kg),
-                sex: Some(self.sex),
+                body_mass_kg: self.body_mass_kg,
+                sex: self.sex,
             },
             options: OptionsInput {
                 gravity_removal: Some(self.gravity_removal),
@@ -157,6 +160,7 @@ impl AnalyzeArgs {
                 fit_model: self.fit_model.then_some(true),
             },
             what_if: None,
+            source: None,
         }
     }
 }
@@ -274,6 +278,7 @@ pub(crate) fn prepare(args: &AnalyzeArgs) -> Result<Prepared, Failure> {
         format: args.format,
         file_name: Some(name.clone()),
         units: args.units,
+        units_override: args.units_override,
         sample_rate,
         axis_map: args.axes,
         resample_irregular: args.resample_irregular,

@@ -29,6 +29,8 @@ pub mod pdf;
 pub mod pipeline;
 /// The SVG plots of an assessment, shared by the API and the PDF report.
 pub mod plots;
+/// An operator's record beside the days: undated recordings, assessments the profile no longer matches.
+pub mod record;
 /// Appendable recordings: opened, appended in numbered segments, closed (telematics gateways).
 pub mod segments;
 /// Streaming the model's full-rate time series as CSV (`analyze --series`).

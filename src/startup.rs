@@ -8,6 +8,7 @@ use crate::http::error::{panic_response, render_problems};
 use crate::http::headers::SecurityHeadersLayer;
 use crate::http::openapi::{api_router, ops_router};
 use crate::http::ops::track_latency;
+use crate::http::query_params::{KnownParams, reject_unknown_params};
 use crate::http::rate_limit::{RateLimiter, rate_limit};
 use crate::http::request_limits::{RequestLimits, bound_requests};
 use crate::http::server::{ConnectionLimits, serve};
@@ -301,7 +302,9 @@ impl Application {
 /// The whole HTTP application: API routes, OpenAPI document and Swagger UI, the dashboard, middleware.
 pub fn router(ctx: ApiContext, max_upload_bytes: usize, limits: RequestLimits) -> Router {
     let (api, openapi) = api_router(max_upload_bytes).split_for_parts();
-    api.route_layer(middleware::from_fn_with_state(ctx.clone(), audit_trail))
+    let known = Arc::new(KnownParams::from_openapi(&openapi));
+    api.route_layer(middleware::from_fn_with_state(known, reject_unknown_params))
+        .route_layer(middleware::from_fn_with_state(ctx.clone(), audit_trail))
         .route_layer(middleware::from_fn_with_state(ctx.clone(), rate_limit))
         .route_layer(middleware::from_fn(track_latency))
         .merge(SwaggerUi::new("/docs").url("/api/openapi.json", openapi))

@@ -139,16 +139,31 @@ export async function getAssessment(id, signal) {
   return (await request("GET", `${BASE}/assessments/${encodeURIComponent(id)}`, { signal })).json();
 }
 
-/** `GET /api/v1/assessments?limit=&cursor=` → `{ items, next_cursor }`. */
-export async function listAssessments({ limit = 10, cursor } = {}) {
+/** `DELETE /api/v1/assessments/{id}` → 204; a 409 `assessment_busy` (queued or running) rejects with its problem. */
+export async function deleteAssessment(id) {
+  await request("DELETE", `${BASE}/assessments/${encodeURIComponent(id)}`);
+}
+
+/**
+ * `GET /api/v1/assessments?limit=&cursor=&kind=` → `{ items, next_cursor }`. The items are summaries (figures,
+ * labels, kind, status; no `report`, which only `include: "report"` adds).
+ */
+export async function listAssessments({ limit = 10, cursor, kind, include } = {}) {
   const query = new URLSearchParams({ limit: String(limit) });
   if (cursor) query.set("cursor", cursor);
+  if (kind) query.set("kind", kind);
+  if (include) query.set("include", include);
   return (await request("GET", `${BASE}/assessments?${query}`)).json();
 }
 
 /** `GET /api/v1/recordings/{id}` → the recording summary (labels, rate, duration). */
 export async function getRecording(id) {
   return (await request("GET", `${BASE}/recordings/${encodeURIComponent(id)}`)).json();
+}
+
+/** `PATCH /api/v1/recordings/{id}` with `{ measured_at }` (RFC 3339) → the recording summary. */
+export async function updateRecording(id, changes) {
+  return (await request("PATCH", `${BASE}/recordings/${encodeURIComponent(id)}`, { json: changes })).json();
 }
 
 /** The SVG text of one server-rendered plot (needs the Bearer header, hence not an <img src>). */
@@ -165,7 +180,10 @@ export async function listOperators({ sort = "risk", limit = 20, cursor, vehicle
   return (await request("GET", `${BASE}/operators?${query}`)).json();
 }
 
-/** `GET /api/v1/operators/{id}` → the operator with its last-30-day figures. */
+/**
+ * `GET /api/v1/operators/{id}` → the operator with its last-30-day figures, its `undated_recordings`,
+ * `profile_mismatches` and `warnings`.
+ */
 export async function getOperator(id, signal) {
   return (await request("GET", `${BASE}/operators/${encodeURIComponent(id)}`, { signal })).json();
 }

@@ -30,6 +30,10 @@ function unauthorized() {
   route();
 }
 
+function openAssessment(id) {
+  location.hash = `#/assessments/${encodeURIComponent(id)}`;
+}
+
 const list = setupList({ onUnauthorized: unauthorized });
 const fleet = setupFleet({ onUnauthorized: unauthorized });
 
@@ -47,7 +51,13 @@ function route() {
     leaveOperator();
     showView("result");
     document.title = "Assessment — spinedose";
-    showResult(decodeURIComponent(result[1]), { onUnauthorized: unauthorized });
+    showResult(decodeURIComponent(result[1]), {
+      onUnauthorized: unauthorized,
+      onDeleted: () => {
+        list.notice("The assessment was deleted.");
+        location.hash = "#/assessments";
+      },
+    });
     return;
   }
   leaveResult();
@@ -55,7 +65,7 @@ function route() {
   if (operator) {
     showView("operator");
     document.title = "Operator — spinedose";
-    showOperator(decodeURIComponent(operator[1]), { onUnauthorized: unauthorized });
+    showOperator(decodeURIComponent(operator[1]), { onUnauthorized: unauthorized, onAssessment: openAssessment });
     return;
   }
   leaveOperator();
@@ -80,18 +90,8 @@ setupSignIn(() => {
   signInMessage("");
   route();
 });
-setupWhatIf({
-  onQueued: (id) => {
-    location.hash = `#/assessments/${encodeURIComponent(id)}`;
-  },
-  onUnauthorized: unauthorized,
-});
-setupNewAssessment({
-  onDone: (id) => {
-    location.hash = `#/assessments/${encodeURIComponent(id)}`;
-  },
-  onUnauthorized: unauthorized,
-});
+setupWhatIf({ onQueued: openAssessment, onUnauthorized: unauthorized });
+setupNewAssessment({ onDone: openAssessment, onUnauthorized: unauthorized });
 $("#sign-out").addEventListener("click", () => {
   apiKey.clear();
   signInMessage("");

@@ -125,7 +125,7 @@ export function renderChannelParts(assessment, report) {
   renderComparison(report, assessment);
   renderChannels(report);
   // A what-if varies the measured assessment, not another what-if.
-  $("#what-if").hidden = Boolean(assessment.baseline_assessment_id);
+  $("#what-if").hidden = assessment.kind === "scenario" || Boolean(assessment.baseline_assessment_id);
   $("#what-if-floor-hint").textContent = report.seat_isolation
     ? "The seat scenario runs the measured floor signal through the suspension you give."
     : "The seat scenario needs a floor_z channel, which this recording does not have; the other two apply.";

@@ -24,6 +24,53 @@ export function dateTime(text) {
   return date.toLocaleString(undefined, { dateStyle: "medium", timeStyle: "short" });
 }
 
+/**
+ * A `datetime-local` input's value (the reader's local time, "2026-03-04T09:00") as RFC 3339 UTC
+ * ("2026-03-04T08:00:00Z" in Central Europe in winter); null when it is empty or not a date-time.
+ */
+export function utcFromLocalInput(value) {
+  const text = String(value ?? "").trim();
+  if (!/^\d{4}-\d{2}-\d{2}T\d{2}:\d{2}(:\d{2}(\.\d+)?)?$/.test(text)) return null;
+  const date = new Date(text);
+  if (Number.isNaN(date.getTime())) return null;
+  return date.toISOString().replace(/\.000Z$/, "Z");
+}
+
+/** The first eight characters of an id: enough to tell assessments apart on a page. */
+export function shortId(id) {
+  const text = String(id ?? "");
+  return text.length > 12 ? `${text.slice(0, 8)}…` : text;
+}
+
+// Where a subject or exposure value of an assessment came from (`report.subject.source.{field}`).
+const SOURCES = {
+  request: "given",
+  operator: "operator's profile",
+  default: "default",
+};
+
+/** `"request"` → "given", `"operator"` → "operator's profile", `"default"` → "default"; null when absent. */
+export function sourceLabel(source) {
+  if (source === null || source === undefined || source === "") return null;
+  return SOURCES[source] || String(source).replaceAll("_", " ");
+}
+
+// The subject and exposure fields an operator's profile can fill, in words.
+const SUBJECT_FIELDS = {
+  sex: "sex",
+  body_mass_kg: "body mass",
+  age_years: "age",
+  age_start_years: "age at start",
+  exposure_years: "years of exposure",
+  days_per_year: "days per year",
+};
+
+/** A subject field's name (`body_mass_kg`, or with its part, `subject.body_mass_kg`) in words. */
+export function subjectFieldLabel(field) {
+  const name = String(field ?? "").split(".").pop();
+  return SUBJECT_FIELDS[name] || name.replaceAll("_", " ");
+}
+
 // Each class: the label the reader sees and the tone the CSS colours it with.
 const CLASSES = {
   // ISO 2631-5:2004 Annex B (S_ed, R)
@@ -99,6 +146,9 @@ const PROBLEM_CODES = {
   section_unavailable: { title: "Not computed for this recording" },
   recording_in_use: { title: "The recording is still in use", hint: "Assessments refer to it." },
   assessment_not_done: { title: "The assessment is not finished yet", hint: "Wait until it is done." },
+  assessment_busy: { title: "The assessment is still being computed", hint: "It, or a what-if scenario of it, is queued or running: wait until that is done or has failed, then delete it." },
+  unknown_parameter: { title: "The request had an option the server does not know" },
+  units_conflict: { title: "The units contradict the file", hint: "Choose the units the file names (or “Detect from the file”)." },
   // A recording that does not decode
   upload_interrupted: { title: "The upload was interrupted", hint: "The connection dropped before the whole file arrived: try again." },
   empty: { title: "The recording is empty", hint: "The file holds no samples." },

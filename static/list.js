@@ -1,4 +1,5 @@
-// Recent assessments, newest first, with cursor paging (a stack of cursors for "Newer").
+// Recent assessments, newest first, with cursor paging (a stack of cursors for "Newer"). The list's items
+// are summaries (labels, kind, status and the headline figures, no report), which is all a row needs.
 
 import { getRecording, listAssessments } from "./api.js";
 import { classBadge } from "./badge.js";
@@ -7,18 +8,28 @@ import { dateTime, explainProblem, statusLabel } from "./format.js";
 
 const PAGE_SIZE = 10;
 
-/** The list item's fields, wherever the server puts them (flat, under `labels`, `recording` or `summary`). */
+/**
+ * A row from a list item: the summary's flat fields (`operator_id`, `measured_at`, `s_ed_mpa`, `a8_ms2`,
+ * …), falling back to `labels`, `recording` or a `report` where an item carries those instead.
+ */
 export function listRow(item) {
   const nested = { ...(item.recording || {}), ...(item.labels || {}), ...(item.summary || {}) };
   const pick = (name) => item[name] ?? nested[name];
   const report = item.report || {};
+  const measured = pick("measured_at");
   return {
     id: item.id ?? item.assessment_id,
     recordingId: item.recording_id ?? item.recording?.id,
     status: item.status,
+    kind: item.kind ?? (item.baseline_assessment_id ? "scenario" : "measured"),
+    supersededBy: item.superseded_by ?? null,
+    // A summary names the labels (null when the recording has none); only an item without them needs the recording.
+    hasLabels: "operator_id" in item || "vehicle_id" in item || "operator_id" in nested || "vehicle_id" in nested,
     operator: pick("operator_id"),
     vehicle: pick("vehicle_id"),
-    date: pick("measured_at") ?? item.created_at,
+    activity: pick("activity") ?? null,
+    date: measured ?? item.created_at,
+    dated: Boolean(measured),
     sEd: pick("s_ed_mpa") ?? report.iso2631_5?.s_ed_mpa,
     sEdRisk: pick("s_ed_risk") ?? report.iso2631_5?.s_ed_risk,
     a8: pick("a8_ms2") ?? report.iso2631_1?.a8_ms2,
@@ -26,29 +37,51 @@ export function listRow(item) {
   };
 }
 
-// Recording labels by recording id, for list items that carry only the recording's id.
+// Recording labels by recording id, for list items that carry only the recording's id (an older server).
 const recordingLabels = new Map();
 
 async function withLabels(row) {
-  if ((row.operator !== undefined && row.operator !== null) || (row.vehicle !== undefined && row.vehicle !== null) || !row.recordingId) {
-    return row;
-  }
+  if (row.hasLabels || !row.recordingId) return row;
   if (!recordingLabels.has(row.recordingId)) {
     recordingLabels.set(row.recordingId, getRecording(row.recordingId).catch(() => ({})));
   }
   const recording = await recordingLabels.get(row.recordingId);
+  const measured = recording.measured_at ?? recording.labels?.measured_at;
   return {
     ...row,
     operator: recording.operator_id ?? recording.labels?.operator_id,
     vehicle: recording.vehicle_id ?? recording.labels?.vehicle_id,
-    date: recording.measured_at ?? recording.labels?.measured_at ?? row.date,
+    date: measured ?? row.date,
+    dated: row.dated || Boolean(measured),
   };
+}
+
+/** The date cell: the link to the assessment, and tags for a scenario and for a superseded assessment. */
+function dateCell(row) {
+  const tags = [
+    row.kind === "scenario" ? h("span", { class: "tag tag-scenario", dataset: { tag: "scenario" } }, "scenario") : null,
+    row.supersededBy ? h("span", { class: "tag tag-superseded", dataset: { tag: "superseded" } }, "superseded") : null,
+  ].filter(Boolean);
+  // One child, so that the phone layout (label | value) keeps the tags beside the date.
+  return h(
+    "td",
+    { dataset: { label: "Date" } },
+    h(
+      "div",
+      {},
+      h("a", { href: `#/assessments/${encodeURIComponent(row.id)}` }, dateTime(row.date)),
+      // An undated recording: the date is the assessment's.
+      row.dated ? null : h("span", { class: "date-note" }, " (assessed)"),
+      tags.length ? h("span", { class: "tags" }, tags) : null,
+    ),
+  );
 }
 
 export function setupList({ onUnauthorized }) {
   const tbody = $("#list-table tbody");
   const empty = $("#list-empty");
   const problemBox = $("#list-problem");
+  const notice = $("#list-notice");
   const newer = $("#list-newer");
   const older = $("#list-older");
   const pageLabel = $("#list-page");
@@ -56,6 +89,8 @@ export function setupList({ onUnauthorized }) {
   let cursors = [undefined];
   let page = 0;
   let next = null;
+  // What the next show() says once (e.g. "The assessment was deleted.").
+  let pendingNotice = "";
 
   async function load() {
     showProblem(problemBox, null);
@@ -69,8 +104,8 @@ export function setupList({ onUnauthorized }) {
         ...rows.map((row) => {
           return h(
             "tr",
-            { dataset: { id: row.id } },
-            h("td", { dataset: { label: "Date" } }, h("a", { href: `#/assessments/${encodeURIComponent(row.id)}` }, dateTime(row.date))),
+            { dataset: { id: row.id, kind: row.kind } },
+            dateCell(row),
             h("td", { dataset: { label: "Operator" } }, row.operator ?? "—"),
             h("td", { dataset: { label: "Vehicle" } }, row.vehicle ?? "—"),
             h("td", { class: "num", dataset: { label: "S_ed (MPa)" } }, classBadge(row.sEd, row.sEdRisk)),
@@ -97,6 +132,7 @@ export function setupList({ onUnauthorized }) {
   newer.addEventListener("click", () => {
     if (page === 0) return;
     page -= 1;
+    notice.textContent = "";
     load();
   });
   older.addEventListener("click", () => {
@@ -104,6 +140,7 @@ export function setupList({ onUnauthorized }) {
     page += 1;
     cursors = cursors.slice(0, page);
     cursors[page] = next;
+    notice.textContent = "";
     load();
   });
 
@@ -112,7 +149,13 @@ export function setupList({ onUnauthorized }) {
     show() {
       cursors = [undefined];
       page = 0;
+      notice.textContent = pendingNotice;
+      pendingNotice = "";
       return load();
+    },
+    /** A sentence the next show() puts above the list, once. */
+    notice(text) {
+      pendingNotice = text;
     },
   };
 }

@@ -1,5 +1,8 @@
 // New assessment: pick or drop a file, set labels, exposure, subject and (Advanced) computation options,
-// upload with progress, then follow the job.
+// upload with progress, then follow the job. The subject and exposure fields the operator's profile can
+// give (days per year, age at start, years of exposure, age, body mass, sex) start empty and are sent only
+// when typed or chosen: left out, the server fills each from the profile of the recording's operator, else
+// its default, and the report says which (`report.subject.source`).
 
 import { createAssessment, listOperators, uploadRecording } from "./api.js";
 import { $, h, showProblem } from "./dom.js";
@@ -14,7 +17,7 @@ function fileSize(bytes) {
   return `${(bytes / KIB / KIB).toFixed(1)} MiB`;
 }
 
-/** A number field's value, or undefined when empty (the server then applies its default). */
+/** A number field's value, or undefined when empty (left out of the body: the server fills it in). */
 function numberField(form, name) {
   const text = form.elements[name].value.trim();
   if (text === "") return undefined;
@@ -64,6 +67,7 @@ function readForm(form) {
     age_start_years: numberField(form, "age_start_years"),
     exposure_years: exposureYears,
   });
+  // Empty profile fields (and the first, empty choice of sex, "from the profile") are left out.
   const subject = withoutUndefined({
     age_years: numberField(form, "age_years"),
     body_mass_kg: numberField(form, "body_mass_kg"),
@@ -178,10 +182,11 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
       status.textContent = "Uploaded. Starting the assessment…";
       stage = "The assessment could not be started.";
       const recordingId = recording.id ?? recording.recording_id;
+      // Empty parts are left out, like their empty fields.
       const queued = await createAssessment({
         recording_id: recordingId,
-        exposure: parts.exposure,
-        subject: parts.subject,
+        ...(Object.keys(parts.exposure).length ? { exposure: parts.exposure } : {}),
+        ...(Object.keys(parts.subject).length ? { subject: parts.subject } : {}),
         ...(Object.keys(parts.options).length ? { options: parts.options } : {}),
       });
       const id = queued.id ?? queued.assessment_id;

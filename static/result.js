@@ -1,9 +1,11 @@
-// One assessment: headline cards coloured by class, the server's SVG plots, per-axis tables.
+// One assessment: headline cards coloured by class, the server's SVG plots, per-axis tables; its kind
+// (measured or a what-if scenario), whether a newer assessment supersedes it, where the subject values came
+// from, and a delete button with a confirmation.
 
-import { fetchPlot, getRecording } from "./api.js";
+import { deleteAssessment, fetchPlot, getRecording } from "./api.js";
 import { CHANNEL_PLOTS, renderChannelParts } from "./channels.js";
 import { $, h, showProblem } from "./dom.js";
-import { dateTime, explainProblem, int, num, progressFraction, riskClass, sentence, statusLabel } from "./format.js";
+import { dateTime, explainProblem, int, num, progressFraction, riskClass, sentence, shortId, sourceLabel, statusLabel } from "./format.js";
 import { followAssessment } from "./follow.js";
 import { insertSvg } from "./svg.js";
 
@@ -200,22 +202,43 @@ function fact(label, value) {
   return [h("dt", {}, label), h("dd", {}, value)];
 }
 
-function renderInputs(report) {
+/** Where each subject and exposure value came from: the report's `subject.source`, else the request's. */
+export function sourcesOf(assessment, report) {
+  return report?.subject?.source || assessment?.request?.source || null;
+}
+
+/** A subject or exposure value with where it came from ("given", "operator's profile", "default"). */
+function sourcedFact(label, value, field, sources) {
+  const source = sources?.[field];
+  const words = sourceLabel(source);
+  return [
+    h("dt", {}, label),
+    h("dd", { dataset: { sourceField: field, source: source ?? "" } }, value, words ? h("span", { class: "source" }, ` (${words})`) : null),
+  ];
+}
+
+const withUnit = (value, unit) => (typeof value === "number" ? `${num(value)} ${unit}` : "—");
+
+function renderInputs(assessment, report) {
   const input = report.input || {};
   const exposure = report.exposure || {};
   const offsets = input.offsets_removed_ms2;
   const spine = report.spine;
+  const sources = sourcesOf(assessment, report);
+  const sex = exposure.sex ?? report.iso2631_5_2018?.sex ?? assessment.request?.subject?.sex;
+  $("#inputs-sources").hidden = !sources;
   $("#inputs").replaceChildren(
     ...fact("Sample rate", `${num(input.sample_rate_hz)} Hz`),
     ...fact("Samples", int(input.samples)),
     ...fact("Duration", `${num(input.duration_s)} s`),
     ...fact("Offsets removed", offsets ? `x ${num(offsets.x)}, y ${num(offsets.y)}, z ${num(offsets.z)} m/s²` : "—"),
     ...fact("Daily exposure", `${num(exposure.daily_exposure_h)} h`),
-    ...fact("Days per year", num(exposure.days_per_year)),
-    ...fact("Age at start", `${num(exposure.age_start_years)} years`),
-    ...fact("Years of exposure", num(exposure.exposure_years)),
-    ...fact("Age", `${num(exposure.age_years)} years`),
-    ...fact("Body mass", `${num(exposure.body_mass_kg)} kg`),
+    ...sourcedFact("Days per year", num(exposure.days_per_year), "days_per_year", sources),
+    ...sourcedFact("Age at start", withUnit(exposure.age_start_years, "years"), "age_start_years", sources),
+    ...sourcedFact("Years of exposure", num(exposure.exposure_years), "exposure_years", sources),
+    ...sourcedFact("Age", withUnit(exposure.age_years, "years"), "age_years", sources),
+    ...sourcedFact("Body mass", withUnit(exposure.body_mass_kg, "kg"), "body_mass_kg", sources),
+    ...sourcedFact("Sex", sex ? String(sex) : "—", "sex", sources),
     ...(report.software ? fact("Software", text(report.software)) : []),
     ...(spine
       ? fact("Spine model", `${text(spine.model)}; ${text(spine.integrator)}, step ${num(spine.step_s)} s; ${text(spine.contact)} seat contact, ${text(spine.mass_scaling)} mass scaling; natural frequencies ${(spine.natural_frequencies_hz || []).map((f) => num(f)).join(", ")} Hz`)
@@ -328,11 +351,111 @@ async function renderMeta(assessment) {
   meta.textContent = parts.join(" · ");
 }
 
+/** Measured or scenario: a scenario names (and links to) its baseline. */
+export function kindOf(assessment) {
+  if (assessment.kind === "measured" || assessment.kind === "scenario") return assessment.kind;
+  return assessment.baseline_assessment_id ? "scenario" : "measured";
+}
+
+function renderKind(assessment) {
+  const line = $("#result-kind");
+  const kind = kindOf(assessment);
+  line.dataset.kind = kind;
+  const baseline = assessment.baseline_assessment_id;
+  line.replaceChildren(
+    ...(kind === "scenario"
+      ? [
+        h("span", { class: "tag tag-scenario" }, "Scenario"),
+        h(
+          "span",
+          {},
+          "A what-if of ",
+          baseline ? h("a", { href: `#/assessments/${encodeURIComponent(baseline)}`, dataset: { baseline } }, "the baseline assessment") : "a measured assessment",
+          ". Scenarios never count toward the operator's days.",
+        ),
+      ]
+      : [h("span", { class: "tag" }, "Measured"), h("span", {}, "Assessed from the recording as it was measured.")]),
+  );
+  line.hidden = false;
+
+  const notice = $("#result-superseded");
+  const newer = assessment.superseded_by;
+  if (newer) {
+    notice.dataset.supersededBy = newer;
+    notice.replaceChildren(
+      "Superseded by ",
+      h("a", { href: `#/assessments/${encodeURIComponent(newer)}` }, `assessment ${shortId(newer)}`),
+      ", a newer assessment of the same recording: the operator's days and working life count that one, not this.",
+    );
+  } else {
+    delete notice.dataset.supersededBy;
+    notice.replaceChildren();
+  }
+  notice.hidden = !newer;
+}
+
+/** The delete part: a button, a confirmation, then `DELETE` and back to the list (or the problem, in words). */
+function setupDelete(assessment, { onDeleted, onUnauthorized }) {
+  const section = $("#result-delete");
+  const start = $("#delete-start");
+  const confirm = $("#delete-confirm");
+  const yes = $("#delete-yes");
+  const no = $("#delete-no");
+  const status = $("#delete-status");
+  const problemBox = $("#delete-problem");
+  const kind = kindOf(assessment);
+  $("#delete-what").textContent = kind === "scenario"
+    ? "Its report and plots are deleted; the baseline assessment stays."
+    : "Its report and plots are deleted, and so are its what-if scenarios. When it is the recording's current assessment, the previous one of the recording counts again for the operator's days.";
+  const close = () => {
+    confirm.hidden = true;
+    start.setAttribute("aria-expanded", "false");
+  };
+  close();
+  status.textContent = "";
+  showProblem(problemBox, null);
+  start.disabled = false;
+  yes.disabled = false;
+  start.onclick = () => {
+    showProblem(problemBox, null);
+    confirm.hidden = false;
+    start.setAttribute("aria-expanded", "true");
+    $("#delete-question").focus();
+  };
+  no.onclick = () => {
+    close();
+    start.focus();
+  };
+  yes.onclick = async () => {
+    yes.disabled = true;
+    start.disabled = true;
+    status.textContent = "Deleting…";
+    try {
+      await deleteAssessment(assessment.id);
+    } catch (err) {
+      if (err.status === 401) {
+        onUnauthorized();
+        return;
+      }
+      status.textContent = "";
+      close();
+      start.disabled = false;
+      yes.disabled = false;
+      showProblem(problemBox, explainProblem(err));
+      problemBox.focus();
+      return;
+    }
+    status.textContent = "Deleted.";
+    onDeleted?.(assessment.id);
+  };
+  section.hidden = false;
+}
+
 let controller = null;
 let rawUrl = null;
 
 /** Shows assessment `id`, following its job first when it is not finished yet. */
-export async function showResult(id, { onUnauthorized }) {
+export async function showResult(id, { onUnauthorized, onDeleted }) {
   controller?.abort();
   controller = new AbortController();
   const { signal } = controller;
@@ -343,6 +466,9 @@ export async function showResult(id, { onUnauthorized }) {
   const body = $("#result-body");
   $("#result-title").textContent = "Assessment";
   $("#result-meta").textContent = "";
+  $("#result-kind").hidden = true;
+  $("#result-superseded").hidden = true;
+  $("#result-delete").hidden = true;
   body.hidden = true;
   showProblem(problemBox, null);
   pending.hidden = false;
@@ -368,6 +494,8 @@ export async function showResult(id, { onUnauthorized }) {
   }
   pending.hidden = true;
   renderMeta(assessment);
+  renderKind(assessment);
+  setupDelete({ ...assessment, id: assessment.id ?? id }, { onDeleted, onUnauthorized });
   if (assessment.status === "failed") {
     $("#result-title").textContent = "Assessment failed";
     showProblem(problemBox, explainProblem({ problem: assessment.problem || assessment.error || { title: "The assessment failed" } }));
@@ -382,7 +510,7 @@ export async function showResult(id, { onUnauthorized }) {
   renderWarnings(report);
   $("#cards").replaceChildren(...headline(report).map(card));
   renderTables(report);
-  renderInputs(report);
+  renderInputs(assessment, report);
   renderOptions(assessment, report);
   renderChannelParts(assessment, report);
   if (rawUrl) URL.revokeObjectURL(rawUrl);

@@ -311,6 +311,12 @@ fn every_documented_value_of_every_enumerated_option_is_accepted() {
                     );
                     analyze(&[&p, "--format", value])
                 }
+                // The seatpad file's header says m/s²: other units would contradict it.
+                ("units", _) => {
+                    let dir = tempfile::tempdir().unwrap();
+                    let p = write(dir.path(), "r.csv", "x,y,z\n0,0,1\n0.1,0,1\n0,0.1,1\n0,0,1.1\n");
+                    analyze(&[&p, "--units", value, "--sample-rate", "200"])
+                }
                 _ => analyze(&[json.to_str().unwrap(), &format!("--{flag}"), value]),
             };
             assert!(
@@ -386,4 +392,33 @@ fn a_pcm_wav_is_analysed_with_its_header_rate_and_scale() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--channels") && err.contains("y"), "{err}");
+}
+
+#[test]
+fn units_that_contradict_the_file_exit_2_naming_where_unless_overridden() {
+    // The MEMS example: `# …; units=g; …` on line 1, the header `timestamp,x_g,y_g,z_g` on line 2.
+    let mems = fixture("mems_logger_400Hz_g_iso8601.csv").display().to_string();
+    let out = analyze(&[&mems, "--units", "m/s2"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.lines().count() == 1
+            && err.contains("line 2, column 2 (x_g)")
+            && err.contains("units conflict")
+            && err.contains("--units-override"),
+        "{err}"
+    );
+    let as_file = report(&analyze(&[&mems]));
+    let forced = report(&analyze(&[&mems, "--units", "m/s2", "--units-override"]));
+    let warned = forced["input"]["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w["code"] == "units_overridden");
+    assert!(warned, "{}", forced["input"]["warnings"]);
+    // Read as m/s², every acceleration is the file's reading divided by g: a_w scales exactly (linear
+    // filters), to the f32 rounding of the samples.
+    let a_w = |r: &serde_json::Value| r["iso2631_1"]["axes"]["z"]["a_w_ms2"].as_f64().unwrap();
+    let ratio = a_w(&as_file) / a_w(&forced);
+    assert!((ratio - 9.80665).abs() < 1e-4, "{ratio}");
 }

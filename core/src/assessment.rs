@@ -22,7 +22,8 @@ use crate::iso2631_5_2018::{self, Constants2018, Regime};
 use crate::measured_channels;
 use crate::options::Limits;
 use crate::recording::{Recording, SampleRate};
-use crate::report::{ExposureSection, InputSection, Report};
+use crate::profile::SubjectSources;
+use crate::report::{ExposureSection, InputSection, Report, SubjectSection};
 use crate::spine::{self, SeriesSink, SpineOptions};
 
 /// Named in the ISO 2631-5 conventions (see `condition::resample`).
@@ -49,6 +50,8 @@ pub struct AssessmentOptions {
     pub stages: StageScheduling,
     /// Fit the model's stiffness and damping to the measured head (`options.fit_model`; needs `head_z`).
     pub fit_model: bool,
+    /// Where each subject and exposure figure came from (the report's `subject.source`).
+    pub sources: SubjectSources,
 }
 
 /// How [`assess`] schedules its independent stages (ISO 2631-1, ISO 2631-5:2004, the spine model,
@@ -77,6 +80,7 @@ impl AssessmentOptions {
             activity: None,
             stages: StageScheduling::default(),
             fit_model: false,
+            sources: SubjectSources::default(),
         }
     }
 }
@@ -204,6 +208,9 @@ pub fn assess(
         },
         exposure: ExposureSection::new(&options.exposure, &options.subject)
             .with_activity(options.activity.as_ref()),
+        subject: Some(SubjectSection {
+            source: options.sources,
+        }),
         iso2631_1,
         iso2631_5,
         iso2631_5_2018,

@@ -39,6 +39,8 @@ pub mod model_fit;
 pub mod operator_day;
 /// The assessment request as clients write it (exposure, subject, options) and its one parser.
 pub mod options;
+/// The operator's profile as an assessment sees it: the fields it fills and where each figure came from.
+pub mod profile;
 /// `Recording`: a validated triaxial seat acceleration signal in m/s² at a uniform rate.
 pub mod recording;
 /// The report contract: the JSON object `analyze` prints and the API returns.

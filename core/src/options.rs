@@ -10,6 +10,7 @@ use crate::assessment::AssessmentOptions;
 use crate::condition::GravityRemoval;
 use crate::exposure::{ExposureError, ExposureInput, SubjectInput};
 use crate::iso2631_1::LimitProfile;
+use crate::profile::SubjectSources;
 use crate::spine::{Integrator, MassScaling, SeatContact, SpineOptions};
 use crate::what_if::Scenario;
 use serde::{Deserialize, Serialize};
@@ -103,6 +104,10 @@ pub struct AssessmentInput {
     /// the scenario; absent on every other assessment.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub what_if: Option<WhatIfInput>,
+    /// Where each subject and exposure figure came from (request, the operator's profile or the default);
+    /// absent: `request` for the fields given, `default` for the others.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<SubjectSources>,
 }
 
 /// What a what-if assessment varies: its baseline and the scenario.
@@ -133,6 +138,9 @@ impl AssessmentInput {
         options.limits = limits.profile();
         options.limits_name = limits;
         options.fit_model = o.fit_model.unwrap_or(false);
+        options.sources = self
+            .source
+            .unwrap_or_else(|| SubjectSources::of_request(self));
         options.activity = self
             .exposure
             .activity
@@ -167,6 +175,7 @@ impl AssessmentInput {
                 fit_model: options.fit_model.then_some(true),
             },
             what_if: None,
+            source: Some(options.sources),
         }
     }
 }

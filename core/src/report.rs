@@ -12,6 +12,7 @@ use crate::iso2631_5::Iso2631_5Report;
 use crate::iso2631_5_2018::Iso2631_5_2018Report;
 use crate::measured_channels::{ModelFitSection, ValidationSection};
 use crate::seat_isolation::SeatIsolationReport;
+use crate::profile::SubjectSources;
 use crate::sex::Sex;
 use crate::spine::SpineReport;
 use crate::what_if::Comparison;
@@ -24,6 +25,9 @@ pub struct Report {
     pub software: String,
     pub input: InputSection,
     pub exposure: ExposureSection,
+    /// Where each subject and exposure figure came from (absent in reports stored before it was kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub subject: Option<SubjectSection>,
     pub iso2631_1: Option<Iso2631_1Report>,
     /// ISO 2631-5:2004 (edition "2004"): never mixed with the 2018 section.
     pub iso2631_5: Option<Iso2631_5Report>,
@@ -61,6 +65,13 @@ pub struct InputSection {
     /// The axis whose mean is about ±1 g, if any (a DC-coupled sensor), whatever `gravity_removal` is.
     pub gravity_detected: Option<Axis>,
     pub warnings: Vec<Warning>,
+}
+
+/// Where the figures of `exposure` came from: the request, the recording's operator or the default.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct SubjectSection {
+    pub source: SubjectSources,
 }
 
 /// The exposure and subject the figures assume (every default filled in).

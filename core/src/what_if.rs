@@ -26,10 +26,11 @@ pub struct SeatScenario {
     pub lateral: Option<Suspension>,
 }
 
-/// One what-if scenario, as a client writes it: exactly one of the three.
+/// One what-if scenario, as a client writes it: exactly one of the three. Read through [`ScenarioBody`], so
+/// a body naming two is refused by that rule, not as malformed JSON.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields, try_from = "ScenarioBody")]
 pub enum Scenario {
     /// `{"seat": {"suspension": {"natural_frequency_hz": 1.5, "damping_ratio": 0.3}}}`: the seat
     /// signal the measured floor would give through this seat (needs `floor_z`).
@@ -38,6 +39,42 @@ pub enum Scenario {
     DailyExposureH(f64),
     /// `{"body_mass_kg": 95}`: the same signal for another operator.
     BodyMassKg(f64),
+}
+
+/// A scenario body as written: the three keys, each optional, so "exactly one" is a rule with a message.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioBody {
+    seat: Option<SeatScenario>,
+    daily_exposure_h: Option<f64>,
+    body_mass_kg: Option<f64>,
+}
+
+impl TryFrom<ScenarioBody> for Scenario {
+    type Error = String;
+    fn try_from(b: ScenarioBody) -> Result<Self, String> {
+        let named: Vec<&str> = [
+            b.seat.is_some().then_some("seat"),
+            b.daily_exposure_h.is_some().then_some("daily_exposure_h"),
+            b.body_mass_kg.is_some().then_some("body_mass_kg"),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        match (b.seat, b.daily_exposure_h, b.body_mass_kg, named.len()) {
+            (Some(seat), None, None, 1) => Ok(Self::Seat(seat)),
+            (None, Some(h), None, 1) => Ok(Self::DailyExposureH(h)),
+            (None, None, Some(kg), 1) => Ok(Self::BodyMassKg(kg)),
+            _ => Err(format!(
+                "a scenario is exactly one of seat, daily_exposure_h or body_mass_kg; this one names {}",
+                if named.is_empty() {
+                    "none".to_owned()
+                } else {
+                    named.join(" and ")
+                }
+            )),
+        }
+    }
 }
 
 /// Why a scenario cannot run on this recording.

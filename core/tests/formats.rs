@@ -515,3 +515,74 @@ fn epoch_seconds_and_relative_millis() {
     assert_eq!(d.source.time_column, Some(TimeKind::RelativeMillis));
     assert!((d.recording.rate().hz() - 200.0).abs() < 1e-9);
 }
+
+fn with_units(units: Units, override_file: bool) -> IngestOptions {
+    IngestOptions {
+        units: Some(units),
+        units_override: override_file,
+        ..named("upload.csv")
+    }
+}
+
+#[test]
+fn units_that_contradict_the_header_are_refused_where_the_header_says_them() {
+    // MEMS: line 1 is `# …; units=g; …`, line 2 the header `timestamp,x_g,y_g,z_g`: the header's hint is
+    // the one named (it wins over the comment), at its first hinted column.
+    let e = decode(MEMS.as_bytes(), &with_units(Units::Ms2, false)).unwrap_err();
+    assert_eq!(e.kind, IngestErrorKind::UnitsConflict);
+    assert_eq!((e.line, e.column), (Some(2), Some(2)));
+    assert_eq!(e.field.as_deref(), Some("x_g"));
+    assert!(
+        e.message.contains("m/s^2") && e.message.contains("says g"),
+        "{e}"
+    );
+    // Units that agree with the file are no conflict.
+    assert!(decode(MEMS.as_bytes(), &with_units(Units::G, false)).is_ok());
+}
+
+#[test]
+fn an_override_reads_the_requested_units_and_says_so() {
+    let as_file = csv(MEMS).unwrap();
+    let forced = decode(MEMS.as_bytes(), &with_units(Units::Ms2, true)).unwrap();
+    // The numbers of the file taken as m/s²: the file's own reading (g → m/s²) divided by g, sample for
+    // sample (f32 rounding of a product and a quotient: a few ulps).
+    for axis in Axis::ALL {
+        let (a, b) = (as_file.recording.axis(axis), forced.recording.axis(axis));
+        assert_eq!(a.len(), b.len());
+        for (&x, &y) in a.iter().zip(b) {
+            let want = f64::from(x) / G_MS2;
+            assert!((f64::from(y) - want).abs() <= 1e-6 * want.abs().max(1e-3), "{x} {y}");
+        }
+    }
+    let w = &forced.source.warnings;
+    assert!(
+        w.iter()
+            .any(|w| w.code == "units_overridden" && w.message.contains("says g")),
+        "{w:?}"
+    );
+    assert!(as_file.source.warnings.iter().all(|w| w.code != "units_overridden"));
+}
+
+#[test]
+fn a_comment_or_a_json_field_that_names_other_units_is_a_conflict_too() {
+    let text = "# logger export\n# units = g\nx,y,z\n0,0,1\n0.1,0,1\n0,0.1,1\n";
+    let options = IngestOptions {
+        sample_rate: Some(SampleRate::new(100.0).unwrap()),
+        ..with_units(Units::Mg, false)
+    };
+    let e = decode(text.as_bytes(), &options).unwrap_err();
+    assert_eq!(e.kind, IngestErrorKind::UnitsConflict);
+    assert_eq!((e.line, e.column), (Some(2), None));
+    let json = r#"{"sample_rate_hz": 100, "units": "g", "x": [0, 0], "y": [0, 0], "z": [1, 1]}"#;
+    let options = IngestOptions {
+        units: Some(Units::Ms2),
+        ..named("body.json")
+    };
+    let e = decode(json.as_bytes(), &options).unwrap_err();
+    assert_eq!(e.kind, IngestErrorKind::UnitsConflict);
+    assert_eq!(e.field.as_deref(), Some("units"));
+    // Raw samples name no units: the request's are taken as they are.
+    let mut raw = raw_options();
+    raw.units = Some(Units::G);
+    assert!(decode(RAW, &raw).is_ok());
+}

@@ -3,13 +3,17 @@
 //! the report (the same object as `spinedose analyze` prints).
 
 use super::auth::Tenant;
-use super::error::{ApiError, Missing, Problem, ResultExt, job_problem};
+use super::error::{ApiError, Missing, Problem, ResultExt, job_problem, request_path};
 use super::json_body::ApiJson;
 use super::query::{ApiQuery, max_points, page_limit};
 use super::{ApiContext, Page};
 use crate::ids::{AssessmentId, RecordingId};
 use crate::jobs::Status;
-use crate::store::assessments::{AssessmentFilter, AssessmentRow, Enqueue};
+use crate::days::day_of;
+use crate::store::assessments::{
+    AssessmentDeleted, AssessmentFilter, AssessmentKind, AssessmentRow, Enqueue,
+};
+use chrono::Datelike;
 use crate::store::recordings::Idempotency;
 use crate::timestamp::Timestamp;
 use axum::Json;
@@ -63,6 +67,7 @@ impl NewAssessment {
                 subject: self.subject,
                 options,
                 what_if: None,
+                source: None,
             },
         ))
     }
@@ -80,11 +85,18 @@ pub struct AssessmentView {
     pub created_at: Timestamp,
     pub started_at: Option<Timestamp>,
     pub finished_at: Option<Timestamp>,
-    /// The request with every default written out.
+    /// The request with every default written out; `source` says where each subject and exposure
+    /// figure came from (the request, the recording's operator or the default).
     pub request: AssessmentInput,
+    /// `measured`, or `scenario` for a what-if: only measured assessments count in an operator's days,
+    /// working life, fleet figures, PDFs and day webhooks.
+    pub kind: AssessmentKind,
     /// The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub baseline_assessment_id: Option<String>,
+    pub baseline_assessment_id: Option<AssessmentId>,
+    /// For a measured assessment: the next done measured assessment of the same recording, which
+    /// replaced it in the operator's record (null while this one is the current one, and for scenarios).
+    pub superseded_by: Option<AssessmentId>,
     /// The report when status is done (the same object `spinedose analyze` prints).
     #[schema(value_type = Option<spinedose_core::report::Report>)]
     pub report: Option<Box<serde_json::value::RawValue>>,
@@ -111,13 +123,84 @@ pub(super) fn view(row: AssessmentRow) -> Result<AssessmentView, ApiError> {
         created_at: row.created_at,
         started_at: row.started_at,
         finished_at: row.finished_at,
-        baseline_assessment_id: row
-            .request
-            .what_if
-            .as_ref()
-            .map(|w| w.baseline_assessment_id.clone()),
+        kind: row.kind,
+        baseline_assessment_id: row.baseline_assessment_id,
+        superseded_by: row.superseded_by,
         request: row.request,
         error,
+    })
+}
+
+/// An assessment in a list: what it is, whose, and its headline figures (the report with
+/// `?include=report`).
+#[derive(Clone, Debug, Serialize, ToSchema)]
+pub struct AssessmentSummary {
+    pub id: AssessmentId,
+    pub kind: AssessmentKind,
+    pub status: Status,
+    pub recording_id: RecordingId,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_assessment_id: Option<AssessmentId>,
+    pub superseded_by: Option<AssessmentId>,
+    pub created_at: Timestamp,
+    pub finished_at: Option<Timestamp>,
+    /// The recording's labels.
+    pub operator_id: Option<String>,
+    pub vehicle_id: Option<String>,
+    pub measured_at: Option<String>,
+    /// `exposure.activity`, if the request named one.
+    pub activity: Option<String>,
+    /// A(8), the highest axis, m/s^2 (null until done, or without an ISO 2631-1 section).
+    pub a8_ms2: Option<f64>,
+    /// Daily VDV, the highest axis, m/s^1.75.
+    pub vdv_ms175: Option<f64>,
+    /// ISO 2631-5:2004 S_ed, MPa.
+    pub s_ed_mpa: Option<f64>,
+    /// ISO 2631-5:2004 R at the end of the exposure years.
+    pub r: Option<f64>,
+    /// The report (with `?include=report`, once done).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<spinedose_core::report::Report>)]
+    pub report: Option<Box<serde_json::value::RawValue>>,
+}
+
+/// The stored report of a row, parsed (a list's figures and CSV cells).
+fn parsed_report(row: &AssessmentRow) -> Result<Option<Report>, ApiError> {
+    row.report
+        .as_deref()
+        .map(serde_json::from_str)
+        .transpose()
+        .map_err(|e| ApiError::Internal(format!("stored report of {}: {e}", row.id)))
+}
+
+fn summary(row: AssessmentRow, include_report: bool) -> Result<AssessmentSummary, ApiError> {
+    let report = parsed_report(&row)?;
+    let iso1 = report.as_ref().and_then(|r| r.iso2631_1.as_ref());
+    let iso5 = report.as_ref().and_then(|r| r.iso2631_5.as_ref());
+    Ok(AssessmentSummary {
+        a8_ms2: iso1.map(|s| s.a8_ms2),
+        vdv_ms175: iso1.map(|s| s.vdv_daily_ms175),
+        s_ed_mpa: iso5.map(|s| s.s_ed_mpa),
+        r: iso5.map(|s| s.r),
+        activity: row.request.exposure.activity.clone(),
+        report: match (include_report, row.report) {
+            (true, Some(text)) => Some(
+                serde_json::value::RawValue::from_string(text)
+                    .map_err(|e| ApiError::Internal(format!("stored report: {e}")))?,
+            ),
+            _ => None,
+        },
+        id: row.id,
+        kind: row.kind,
+        status: row.status,
+        recording_id: row.recording_id,
+        baseline_assessment_id: row.baseline_assessment_id,
+        superseded_by: row.superseded_by,
+        created_at: row.created_at,
+        finished_at: row.finished_at,
+        operator_id: row.operator_id,
+        vehicle_id: row.vehicle_id,
+        measured_at: row.measured_at,
     })
 }
 
@@ -188,9 +271,45 @@ pub async fn create(
 ) -> Result<Response, ApiError> {
     let key = idempotency_key(&headers)?;
     let (recording_id, input) = body.input()?;
-    let options = input.parse()?;
+    let input = with_operator_profile(&ctx, &tenant, &recording_id, input).await?;
+    let options = input.parse().map_err(|e| {
+        let from_profile = input.source.is_some_and(|s| s.names_operator(e.field));
+        if from_profile {
+            ApiError::InvalidOperator {
+                field: request_path(e.field),
+                detail: format!(
+                    "{e} (from the recording's operator's profile: PATCH the operator, or give the field in the request)"
+                ),
+            }
+        } else {
+            ApiError::InvalidInput(e)
+        }
+    })?;
     let request = AssessmentInput::normalized(&options);
     queue(&ctx, &tenant, &recording_id, &request, key).await
+}
+
+/// The request with what it leaves out filled from the recording's operator's profile (sex, body mass,
+/// age in the year of `measured_at`, age at the start of exposure, exposure years, days per year).
+async fn with_operator_profile(
+    ctx: &ApiContext,
+    tenant: &str,
+    recording_id: &RecordingId,
+    input: AssessmentInput,
+) -> Result<AssessmentInput, ApiError> {
+    let recording = ctx
+        .store
+        .recording(tenant, recording_id)
+        .await
+        .or_not_found(Missing::Recording)?;
+    let Some(external_id) = recording.labels.operator_id.as_deref() else {
+        return Ok(input);
+    };
+    let Some(operator) = ctx.store.operator_by_external_id(tenant, external_id).await? else {
+        return Ok(input);
+    };
+    let year = day_of(recording.labels.measured_at.as_deref()).map(|d| d.year());
+    Ok(operator.profile.as_core().fill(&input, year))
 }
 
 /// Queues `request` on the recording (after the tenant's queued-jobs limit and the idempotency key) and
@@ -309,6 +428,10 @@ fn json_response(body: Bytes) -> Response {
 #[into_params(parameter_in = Query)]
 pub struct ListAssessmentsQuery {
     pub status: Option<Status>,
+    /// `measured` or `scenario` (default: both; the CSV: `measured`).
+    pub kind: Option<AssessmentKind>,
+    /// `report`: each item carries its report (the list's items are summaries otherwise).
+    pub include: Option<Include>,
     pub recording_id: Option<RecordingId>,
     /// The recording's operator.
     #[param(max_length = 200, pattern = r"^[^\u0000-\u001F\u007F-\u009F]*$")]
@@ -324,21 +447,25 @@ pub struct ListAssessmentsQuery {
     pub limit: Option<u32>,
 }
 
+/// What a list item carries beyond its summary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Include {
+    /// The whole report of each done assessment.
+    Report,
+}
+
 /// The columns of the assessment list as CSV, in order, with their meaning (the OpenAPI description).
 pub const ASSESSMENT_CSV_COLUMNS: &str = "id,recording_id,status,created_at,finished_at,a8_ms2,a8_axis,\
 a8_x_ms2,a8_y_ms2,a8_z_ms2,vdv_ms175,vdv_axis,eu_a8,eu_vdv,s_ed_mpa,s_ed_risk,r,r_risk,s_d_2018_mpa,r_2018,\
-p_injury_2018,l5s1_force_max_n,irf_max_percent";
+p_injury_2018,l5s1_force_max_n,irf_max_percent,kind,baseline_assessment_id,operator_id,vehicle_id,measured_at,\
+activity";
 
 /// One CSV row of the assessment list: the headline figures of a done assessment, empty cells otherwise
 /// (and for sections that are null for the recording).
 fn csv_row(row: &AssessmentRow) -> Result<Vec<String>, ApiError> {
     use super::csv_body::cell;
-    let report: Option<Report> = row
-        .report
-        .as_deref()
-        .map(serde_json::from_str)
-        .transpose()
-        .map_err(|e| ApiError::Internal(format!("stored report of {}: {e}", row.id)))?;
+    let report = parsed_report(row)?;
     let iso1 = report.as_ref().and_then(|r| r.iso2631_1.as_ref());
     let iso5 = report.as_ref().and_then(|r| r.iso2631_5.as_ref());
     let iso18 = report.as_ref().and_then(|r| r.iso2631_5_2018.as_ref());
@@ -371,19 +498,27 @@ fn csv_row(row: &AssessmentRow) -> Result<Vec<String>, ApiError> {
         cell(&iso18.map(|s| s.p_injury)),
         cell(&spine.map(|s| s.l5s1_force_n.max)),
         cell(&irf.map(|m| m.max_percent)),
+        row.kind.as_str().to_owned(),
+        cell(&row.baseline_assessment_id.as_ref().map(|b| b.to_string())),
+        cell(&row.operator_id),
+        cell(&row.vehicle_id),
+        cell(&row.measured_at),
+        cell(&row.request.exposure.activity),
     ])
 }
 
 /// List assessments, newest first.
 ///
-/// With `Accept: text/csv`, one row per assessment with its headline figures (the columns below), and the
-/// next page's address in a `Link: <…>; rel="next"` header.
+/// Items are summaries (ids, kind, status, the recording's labels, headline figures); `?include=report` adds
+/// each report. With `Accept: text/csv`, one row per *measured* assessment (unless `kind` says otherwise)
+/// with its headline figures (the columns below), and the next page's address in a `Link: <…>;
+/// rel="next"` header.
 #[utoipa::path(
     get, path = "/api/v1/assessments", tag = "assessments", operation_id = "list_assessments",
     params(ListAssessmentsQuery),
     responses(
-        (status = 200, description = "One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model's maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%).", content(
-            (Page<AssessmentView> = "application/json"), (String = "text/csv"),
+        (status = 200, description = "One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model's maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%); `kind` measured|scenario and `baseline_assessment_id` (a scenario's); the recording's `operator_id`, `vehicle_id` and `measured_at`; the request's `activity`.", content(
+            (Page<AssessmentSummary> = "application/json"), (String = "text/csv"),
         )),
         (status = 400, description = "A query parameter does not parse or is out of range", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
@@ -399,8 +534,11 @@ pub async fn list(
 ) -> Result<Response, ApiError> {
     super::recordings::check_label("operator_id", q.operator_id.as_deref())?;
     super::recordings::check_label("vehicle_id", q.vehicle_id.as_deref())?;
+    let csv = super::csv_body::wants_csv(&headers);
     let filter = AssessmentFilter {
         status: q.status,
+        // A spreadsheet of exposures is of measurements unless scenarios are asked for.
+        kind: q.kind.or(csv.then_some(AssessmentKind::Measured)),
         recording_id: q.recording_id.clone(),
         operator_id: q.operator_id.clone(),
         vehicle_id: q.vehicle_id.clone(),
@@ -413,7 +551,7 @@ pub async fn list(
     } else {
         None
     };
-    if super::csv_body::wants_csv(&headers) {
+    if csv {
         let mut body = format!("{ASSESSMENT_CSV_COLUMNS}\n");
         for row in &rows {
             body.push_str(&csv_row(row)?.join(","));
@@ -430,7 +568,11 @@ pub async fn list(
         }
         return Ok(response);
     }
-    let items = rows.into_iter().map(view).collect::<Result<Vec<_>, _>>()?;
+    let include_report = q.include == Some(Include::Report);
+    let items = rows
+        .into_iter()
+        .map(|row| summary(row, include_report))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(Json(Page { items, next_cursor }).into_response())
 }
 
@@ -440,6 +582,9 @@ impl ListAssessmentsQuery {
         let mut q = url::form_urlencoded::Serializer::new(String::new());
         if let Some(s) = self.status {
             q.append_pair("status", &super::csv_body::cell(&Some(s)));
+        }
+        if let Some(k) = self.kind {
+            q.append_pair("kind", k.as_str());
         }
         if let Some(r) = &self.recording_id {
             q.append_pair("recording_id", &r.to_string());
@@ -455,6 +600,50 @@ impl ListAssessmentsQuery {
         }
         q.append_pair("cursor", cursor);
         q.finish()
+    }
+}
+
+/// Whether a delete erases (also a queued or running assessment).
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct DeleteAssessmentQuery {
+    /// Erase: delete even while it (or a scenario of it) is queued or running; audited as an erasure.
+    #[serde(default)]
+    pub erase: bool,
+}
+
+/// Delete an assessment, with its scenarios (results, series).
+///
+/// When it was its recording's current measured assessment, the previous done measured one is current
+/// again (or the recording has none): the operator's days, working life, fleet figures and PDFs follow at
+/// once. Refused with 409 `assessment_busy` while it or a scenario of it is queued or running, unless
+/// `erase=true`. Audited.
+#[utoipa::path(
+    delete, path = "/api/v1/assessments/{id}", tag = "assessments", operation_id = "delete_assessment",
+    params(("id" = String, Path, description = "Assessment id"), DeleteAssessmentQuery),
+    responses(
+        (status = 204, description = "Deleted (erased with `erase=true`)"),
+        (status = 400, description = "`erase` is not `true` or `false`, or an unknown query parameter", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such assessment for this tenant", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "It or a scenario of it is queued or running (`assessment_busy`)", body = Problem, content_type = "application/problem+json"),
+    ),
+    security(("bearer" = []))
+)]
+pub async fn delete(
+    State(ctx): State<ApiContext>,
+    Tenant(tenant): Tenant,
+    Path(id): Path<String>,
+    ApiQuery(q): ApiQuery<DeleteAssessmentQuery>,
+) -> Result<StatusCode, ApiError> {
+    match ctx
+        .store
+        .delete_assessment(&tenant, &assessment_id(&id)?, q.erase)
+        .await?
+    {
+        AssessmentDeleted::Yes { .. } => Ok(StatusCode::NO_CONTENT),
+        AssessmentDeleted::NotFound => Err(ApiError::NotFound(Missing::Assessment)),
+        AssessmentDeleted::Busy => Err(ApiError::AssessmentBusy),
     }
 }
 

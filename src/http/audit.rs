@@ -85,6 +85,11 @@ fn audited(method: &Method, route: &str, query: Option<&str>) -> Option<AuditAct
         } else {
             AuditAction::OperatorDeleted
         }),
+        (&Method::DELETE, "/api/v1/assessments/{id}") => Some(if flag(query, "erase") {
+            AuditAction::AssessmentErased
+        } else {
+            AuditAction::AssessmentDeleted
+        }),
         (&Method::GET, "/api/v1/operators/{id}/days") => Some(AuditAction::DaysExported),
         (&Method::GET, "/api/v1/assessments/{id}/report.pdf") => Some(AuditAction::ReportExported),
         (&Method::GET, "/api/v1/operators/{id}/report.pdf") => {

@@ -36,6 +36,9 @@ pub enum ProblemCode {
     BadRequest,
     /// A query parameter is invalid (`field` names it).
     InvalidQuery,
+    /// A query parameter the route does not take (`field` names it): a misspelt filter would otherwise be
+    /// silently ignored.
+    UnknownParameter,
     /// The JSON body is not valid JSON.
     MalformedBody,
     /// The JSON body does not match the schema: unknown field, wrong type or value (`field` names it).
@@ -105,6 +108,9 @@ pub enum ProblemCode {
     CloseRaced,
     /// Series and plots exist once the assessment is done.
     AssessmentNotDone,
+    /// The assessment (or one of its scenarios) is queued or running: delete it once it has finished, or
+    /// erase it (`?erase=true`).
+    AssessmentBusy,
     /// The tenant has an operator with this `external_id` already.
     OperatorExists,
     /// Recordings carry the operator's `external_id`; delete with `?cascade=true` to delete them too.
@@ -154,6 +160,9 @@ pub enum ProblemCode {
     InvalidScale,
     /// A WAV channel list (`channels`) that does not fit the file's channels.
     InvalidChannels,
+    /// The request's `units` contradict the file's own (`line`, `column`, `field` say where the file names
+    /// them); `units_override=true` reads the request's anyway.
+    UnitsConflict,
     // A failed assessment
     /// The stored request no longer parses or validates.
     InvalidStoredRequest,
@@ -181,7 +190,7 @@ impl ProblemCode {
             NotFound | UnknownRecording | UnknownAssessment | UnknownSeriesSignal | UnknownPlot
             | UnknownOperator | UnknownWebhook | SectionUnavailable => "not-found",
             MethodNotAllowed => "method-not-allowed",
-            BadRequest | InvalidQuery | MalformedBody | UploadInterrupted | MalformedRequest
+            BadRequest | InvalidQuery | UnknownParameter | MalformedBody | UploadInterrupted | MalformedRequest
             | InvalidEncoding => "bad-request",
             UriTooLong => "uri-too-long",
             HeadersTooLarge => "headers-too-large",
@@ -211,12 +220,13 @@ impl ProblemCode {
             | CloseRaced
             | AssessmentNotDone
             | OperatorExists
+            | AssessmentBusy
             | OperatorHasRecordings => "conflict",
             Empty | TruncatedRow | NonNumericCell | NonFinite | BadTimestamp
             | DuplicateTimestamp | NonMonotonicTime | TimestampGap | TimestampJitter
             | SampleRateRequired | SampleRateMismatch | InvalidSampleRate | MissingColumns
             | UnknownUnits | InvalidJson | PartialSample | LineTooLong | UnknownFormat
-            | InvalidWav | InvalidScale | InvalidChannels => "invalid-recording",
+            | InvalidWav | InvalidScale | InvalidChannels | UnitsConflict => "invalid-recording",
             InvalidStoredRequest | CorruptSamples => "assessment-failed",
             NotReady => "not-ready",
             InsufficientStorage | TenantStorageFull => "insufficient-storage",
@@ -251,6 +261,7 @@ impl From<IngestErrorKind> for ProblemCode {
             IngestErrorKind::InvalidWav => Self::InvalidWav,
             IngestErrorKind::InvalidScale => Self::InvalidScale,
             IngestErrorKind::InvalidChannels => Self::InvalidChannels,
+            IngestErrorKind::UnitsConflict => Self::UnitsConflict,
         }
     }
 }
@@ -343,6 +354,13 @@ pub enum ApiError {
     /// A query parameter that does not parse.
     #[error("{detail}")]
     InvalidQuery { field: String, detail: String },
+    /// A query parameter the route does not take.
+    #[error("unknown query parameter {name:?}; this route takes {}", taken_text(.takes))]
+    UnknownParameter {
+        name: String,
+        /// The parameters it takes, comma-separated (empty: none).
+        takes: String,
+    },
     #[error("the request body is not valid JSON: {detail}")]
     InvalidJson { detail: String },
     /// A JSON body that does not match its schema; `field` is the path (`options.integrator`).
@@ -421,6 +439,10 @@ pub enum ApiError {
         "{n} assessment(s) of this recording are queued or running; delete it once they have finished"
     )]
     RecordingBusy { n: i64 },
+    #[error(
+        "the assessment or a scenario of it is queued or running; delete it once it has finished, or erase it (?erase=true)"
+    )]
+    AssessmentBusy,
     #[error("the assessment is {status}; {what} exist once it is done")]
     AssessmentNotDone {
         status: crate::jobs::Status,
@@ -458,6 +480,10 @@ pub enum ApiError {
     Store(#[from] StoreError),
     #[error("internal error: {0}")]
     Internal(String),
+}
+
+fn taken_text(takes: &str) -> &str {
+    if takes.is_empty() { "none" } else { takes }
 }
 
 fn store_detail(e: &StoreError) -> &'static str {
@@ -518,6 +544,7 @@ impl ApiError {
             Self::NotFound(_) => StatusCode::NOT_FOUND,
             Self::BadRequest { .. }
             | Self::InvalidQuery { .. }
+            | Self::UnknownParameter { .. }
             | Self::InvalidJson { .. }
             | Self::InvalidEncoding { .. } => StatusCode::BAD_REQUEST,
             Self::InvalidRecording(e) if e.kind == IngestErrorKind::Io => StatusCode::BAD_REQUEST,
@@ -551,6 +578,7 @@ impl ApiError {
             | Self::RecordingBusy { .. }
             | Self::RecordingOpen
             | Self::AssessmentNotDone { .. }
+            | Self::AssessmentBusy
             | Self::OperatorExists { .. }
             | Self::OperatorHasRecordings { .. } => StatusCode::CONFLICT,
             Self::QueueFull { .. } => StatusCode::SERVICE_UNAVAILABLE,
@@ -574,6 +602,7 @@ impl ApiError {
             },
             Self::BadRequest { .. } => ProblemCode::BadRequest,
             Self::InvalidQuery { .. } => ProblemCode::InvalidQuery,
+            Self::UnknownParameter { .. } => ProblemCode::UnknownParameter,
             Self::InvalidJson { .. } => ProblemCode::MalformedBody,
             Self::InvalidBody { .. } => ProblemCode::InvalidBody,
             Self::InvalidLabel { .. } => ProblemCode::InvalidLabel,
@@ -598,6 +627,7 @@ impl ApiError {
             Self::RecordingOpen => ProblemCode::RecordingOpen,
             Self::Segment(e) => segment_code(e),
             Self::AssessmentNotDone { .. } => ProblemCode::AssessmentNotDone,
+            Self::AssessmentBusy => ProblemCode::AssessmentBusy,
             Self::QueueFull { .. } => ProblemCode::QueueFull,
             Self::OperatorExists { .. } => ProblemCode::OperatorExists,
             Self::OperatorHasRecordings { .. } => ProblemCode::OperatorHasRecordings,
@@ -623,6 +653,7 @@ impl ApiError {
         let mut p = Problem::new(self.status(), self.code(), self.to_string());
         match self {
             Self::InvalidQuery { field, .. } => p.field = Some(field.clone()),
+            Self::UnknownParameter { name, .. } => p.field = Some(name.clone()),
             Self::InvalidBody { field, .. } => p.field = field.clone(),
             Self::InvalidLabel { field, .. } => p.field = Some(field.clone()),
             Self::InvalidOperator { field, .. } => p.field = Some(field.clone()),
@@ -706,7 +737,8 @@ fn segment_code(e: &crate::segments::SegmentError) -> ProblemCode {
 }
 
 /// The body path of an exposure or subject field (`body_mass_kg` → `subject.body_mass_kg`).
-fn request_path(field: &str) -> String {
+/// Where an exposure or subject field sits in the assessment body.
+pub(crate) fn request_path(field: &str) -> String {
     match field {
         "age_years" | "body_mass_kg" | "sex" => format!("subject.{field}"),
         _ => format!("exposure.{field}"),

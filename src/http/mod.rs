@@ -29,6 +29,8 @@ pub mod ops;
 pub mod plots;
 /// `ApiQuery<T>`: query strings whose refusals are problems naming the parameter; bounded page sizes.
 pub mod query;
+/// Unknown query parameters refused on every API route (the OpenAPI document says what each takes).
+pub mod query_params;
 /// A tenant's request rate: a token bucket per tenant on each node, 429 with `Retry-After` and `RateLimit`.
 pub mod rate_limit;
 /// hyper's own error responses (400, 414, 431 before the router) rewritten as problem documents.

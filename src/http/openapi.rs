@@ -71,12 +71,13 @@ pub fn api_router(max_upload_bytes: usize) -> OpenApiRouter<ApiContext> {
         .merge(uploads)
         .routes(routes!(
             recordings::get_recording,
+            recordings::patch_recording,
             recordings::delete_recording
         ))
         .routes(routes!(segments::append_segment))
         .routes(routes!(segments::close_recording))
         .routes(routes!(assessments::create, assessments::list))
-        .routes(routes!(assessments::get))
+        .routes(routes!(assessments::get, assessments::delete))
         .routes(routes!(assessments::series))
         .routes(routes!(what_if::create_what_if))
         .routes(routes!(plots::plot))

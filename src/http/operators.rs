@@ -11,6 +11,10 @@ use super::{ApiContext, Page};
 use crate::days::{Day, DayView, DaysError, days_from_rows, operator_days, working_life_of};
 use crate::fleet::{FleetFigures, Last30Days, by_risk, fleet_figures};
 use crate::ids::OperatorId;
+use crate::record::{
+    ProfileMismatch, UndatedRecording, profile_mismatches, undated, undated_warning,
+};
+use spinedose_core::Warning;
 use crate::store::operators::{
     ActivityRow, Created, ExternalId, Operator, OperatorDeleted, OperatorProfile,
 };
@@ -50,10 +54,24 @@ pub struct OperatorView {
     /// Why the figures are missing when a stored day cannot be combined (e.g. more than 24 h).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub figures_problem: Option<String>,
+    /// Recordings whose `measured_at` names no day: they count in no day until dated
+    /// (`PATCH /api/v1/recordings/{id}`).
+    pub undated_recordings: Vec<UndatedRecording>,
+    /// Current assessments whose subject the profile no longer gives (the profile changed since):
+    /// re-assessing the recording (`POST /api/v1/assessments {recording_id}`) makes them follow it.
+    pub profile_mismatches: Vec<ProfileMismatch>,
+    /// `undated_recordings` while there are any, saying how to date them.
+    pub warnings: Vec<Warning>,
+}
+
+/// What the view shows beside the profile and figures.
+struct RecordNotes {
+    undated: Vec<UndatedRecording>,
+    mismatches: Vec<ProfileMismatch>,
 }
 
 impl OperatorView {
-    fn new(o: Operator, figures: Result<FleetFigures, String>) -> Self {
+    fn new(o: Operator, figures: Result<FleetFigures, String>, notes: RecordNotes) -> Self {
         let p = o.profile;
         let (figures, figures_problem) = match figures {
             Ok(f) => (Some(f), None),
@@ -74,6 +92,9 @@ impl OperatorView {
             r_risk: figures.as_ref().and_then(|f| f.r_risk),
             last_30_days: figures.map(|f| f.last_30_days),
             figures_problem,
+            warnings: undated_warning(&notes.undated).into_iter().collect(),
+            undated_recordings: notes.undated,
+            profile_mismatches: notes.mismatches,
         }
     }
 }
@@ -103,7 +124,24 @@ async fn view(
         .operator_activities(tenant, &operator.external_id)
         .await?;
     let figures = figures_of(&operator, &rows, Utc::now().date_naive())?;
-    Ok(OperatorView::new(operator, figures))
+    let notes = record_notes(ctx, tenant, &operator, &rows).await?;
+    Ok(OperatorView::new(operator, figures, notes))
+}
+
+async fn record_notes(
+    ctx: &ApiContext,
+    tenant: &str,
+    operator: &Operator,
+    rows: &[ActivityRow],
+) -> Result<RecordNotes, ApiError> {
+    let dates = ctx
+        .store
+        .operator_recording_dates(tenant, &operator.external_id)
+        .await?;
+    Ok(RecordNotes {
+        undated: undated(dates),
+        mismatches: profile_mismatches(operator, rows)?,
+    })
 }
 
 /// A new operator: `external_id` and, all optional, its profile.
@@ -541,12 +579,14 @@ async fn by_risk_page(
     // Stable on the newest-first input: equal risks keep the newest operator first.
     ranked.sort_by(|a, b| by_risk(a.1.as_ref().ok(), b.1.as_ref().ok()));
     let more = ranked.len() > offset.saturating_add(limit);
-    let items: Vec<OperatorView> = ranked
-        .into_iter()
-        .skip(offset)
-        .take(limit)
-        .map(|(operator, figures)| OperatorView::new(operator, figures))
-        .collect();
+    let mut items: Vec<OperatorView> = Vec::with_capacity(limit.min(ranked.len()));
+    for (operator, figures) in ranked.into_iter().skip(offset).take(limit) {
+        let own = rows
+            .get(&operator.external_id)
+            .map_or(&[][..], Vec::as_slice);
+        let notes = record_notes(ctx, tenant, &operator, own).await?;
+        items.push(OperatorView::new(operator, figures, notes));
+    }
     let next_cursor = more.then(|| (offset + items.len()).to_string());
     Ok(Page { items, next_cursor })
 }

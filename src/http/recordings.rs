@@ -5,10 +5,13 @@
 use super::auth::Tenant;
 use super::content_encoding::{self, Coding, Outcome, Stopped};
 use super::error::{ApiError, Missing, Problem, ResultExt};
+use super::json_body::ApiJson;
 use super::query::{ApiQuery, page_limit};
 use super::upload::Feeder;
 use super::{ApiContext, Page};
 use crate::ids::RecordingId;
+use crate::jobs::Status;
+use crate::store::assessments::{AssessmentFilter, AssessmentKind};
 use crate::store::operators::{ExternalId, MAX_EXTERNAL_ID_CHARS as MAX_LABEL_CHARS};
 use crate::store::recordings::{
     Deleted, Idempotency, Inserted, Labels, RecordingFilter, RecordingMeta, RecordingStatus,
@@ -33,9 +36,14 @@ pub struct UploadQuery {
     /// `csv`, `json`, `raw-f32le` or `wav`; inferred from the content type or file name when absent.
     #[param(value_type = Option<Format>)]
     pub format: Option<String>,
-    /// `m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s².
+    /// `m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s². Units that contradict the
+    /// file's own (a `_g` header, a `# units=` comment, JSON `units`) are refused (`units_conflict`).
     #[param(value_type = Option<Units>)]
     pub units: Option<String>,
+    /// Read the samples in `units` even where the file names others; the report warns
+    /// `units_overridden`.
+    #[serde(default)]
+    pub units_override: bool,
     /// Required for raw-f32le and for CSV without a time column; above 0, at most 100 000 Hz.
     #[param(exclusive_minimum = 0, maximum = 100000)]
     pub sample_rate_hz: Option<f64>,
@@ -98,6 +106,7 @@ impl UploadQuery {
             format: query_value::<Format>("format", self.format.as_deref())?,
             file_name: self.file_name.clone(),
             units: query_value::<Units>("units", self.units.as_deref())?,
+            units_override: self.units_override,
             sample_rate: self
                 .sample_rate_hz
                 .map(SampleRate::new)
@@ -142,11 +151,11 @@ impl UploadQuery {
     }
 
     pub(super) fn labels(&self) -> Labels {
-        Labels {
-            operator_id: self.operator_id.clone(),
-            vehicle_id: self.vehicle_id.clone(),
-            measured_at: self.measured_at.clone(),
-        }
+        Labels::new(
+            self.operator_id.clone(),
+            self.vehicle_id.clone(),
+            self.measured_at.clone(),
+        )
     }
 }
 
@@ -479,11 +488,11 @@ async fn receive(
                             detail: format!("metadata: {e}"),
                         })?;
                     m.check_labels()?;
-                    labels = Labels {
-                        operator_id: m.operator_id.or(labels.operator_id),
-                        vehicle_id: m.vehicle_id.or(labels.vehicle_id),
-                        measured_at: m.measured_at.or(labels.measured_at),
-                    };
+                    labels = Labels::new(
+                        m.operator_id.or(labels.operator_id),
+                        m.vehicle_id.or(labels.vehicle_id),
+                        m.measured_at.or(labels.measured_at),
+                    );
                 }
                 Some("file") if result.is_none() => {
                     if options.file_name.is_none() {
@@ -637,6 +646,84 @@ pub async fn get_recording(
     let meta = ctx
         .store
         .recording(&tenant, &recording_id(&id)?)
+        .await
+        .or_not_found(Missing::Recording)?;
+    Ok(Json(meta.into()))
+}
+
+/// What a PATCH of a recording changes.
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RecordingPatch {
+    /// When it was measured, RFC 3339 (`2026-03-04T08:00:00Z`): its UTC date is the operator's day the
+    /// recording belongs to.
+    #[schema(max_length = 200, format = DateTime)]
+    pub measured_at: String,
+}
+
+/// Date a recording (`measured_at`), e.g. one uploaded without a time: it joins its operator's day at once.
+///
+/// `measured_at_source` becomes `request`. The day's `operator.day_*` webhooks are checked as after an
+/// assessment. Assessments already done keep their figures; the age an operator's profile gives follows
+/// the new year only in a new assessment.
+#[utoipa::path(
+    patch, path = "/api/v1/recordings/{id}", tag = "recordings", operation_id = "patch_recording",
+    params(("id" = String, Path, description = "Recording id")),
+    request_body = RecordingPatch,
+    responses(
+        (status = 200, description = "The recording, dated", body = RecordingSummary),
+        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "Missing or invalid API key", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such recording for this tenant", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Not application/json", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "`measured_at` is not an RFC 3339 time, or a field is unknown (`field` names it)", body = Problem, content_type = "application/problem+json"),
+    ),
+    security(("bearer" = []))
+)]
+pub async fn patch_recording(
+    State(ctx): State<ApiContext>,
+    Tenant(tenant): Tenant,
+    Path(id): Path<String>,
+    ApiJson(patch): ApiJson<RecordingPatch>,
+) -> Result<Json<RecordingSummary>, ApiError> {
+    let id = recording_id(&id)?;
+    check_label("measured_at", Some(&patch.measured_at))?;
+    if crate::days::day_of(Some(&patch.measured_at)).is_none() {
+        return Err(ApiError::InvalidBody {
+            field: Some("measured_at".into()),
+            detail: format!(
+                "measured_at: {:?} is not an RFC 3339 time such as 2026-03-04T08:00:00Z, so it names no day",
+                patch.measured_at
+            ),
+        });
+    }
+    if !ctx
+        .store
+        .set_measured_at(&tenant, &id, &patch.measured_at)
+        .await?
+    {
+        return Err(ApiError::NotFound(Missing::Recording));
+    }
+    let current = ctx
+        .store
+        .list_assessments(
+            &tenant,
+            &AssessmentFilter {
+                status: Some(Status::Done),
+                kind: Some(AssessmentKind::Measured),
+                recording_id: Some(id.clone()),
+                limit: 1,
+                ..AssessmentFilter::default()
+            },
+        )
+        .await?
+        .0;
+    if let Some(current) = current.first() {
+        crate::webhooks::operator_days::recheck_logged(&ctx.store, &tenant, &current.id).await;
+    }
+    let meta = ctx
+        .store
+        .recording(&tenant, &id)
         .await
         .or_not_found(Missing::Recording)?;
     Ok(Json(meta.into()))

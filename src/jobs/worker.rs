@@ -262,6 +262,11 @@ async fn run_job(worker: &str, ctx: &mut WorkerContext, thread: &ComputeThread, 
                 .complete(&job.id, worker, &computed.report, &computed.series)
                 .await;
             if done.is_ok() {
+                // A done measured assessment supersedes its recording's previous one, whose remembered
+                // view would still say it is current.
+                if job.request.what_if.is_none() {
+                    ctx.store.forget_done_views();
+                }
                 // The completion's transaction wrote the assessment's events and, when the day of an
                 // operator may now be above the EU values, a day check: run it now (a crash before it
                 // leaves it to the delivery loop's sweep).

@@ -7,6 +7,7 @@ use super::{Paper, PdfError, fonts::FONTS, render::render};
 use crate::plots::{self, PlotSource};
 use spinedose_core::decimate::SeriesPoints;
 use spinedose_core::iso2631_5_2018::Constants2018;
+use spinedose_core::profile::{Source, SubjectSources};
 use spinedose_core::report::Report;
 use std::sync::Arc;
 
@@ -327,15 +328,46 @@ fn recording_section(flow: &mut Flow, report: &Report, rec: &RecordingInfo) {
 
 fn exposure_section(flow: &mut Flow, report: &Report) {
     let e = &report.exposure;
+    // Where each figure came from, after it: a signer sees which are the person's own.
+    let source = report.subject.as_ref().map(|s| s.source);
+    let from = |pick: fn(&SubjectSources) -> Source| match source.map(|s| pick(&s)) {
+        Some(Source::Request) => " (given)",
+        Some(Source::Operator) => " (operator's profile)",
+        Some(Source::Default) => " (default)",
+        None => "",
+    };
     flow.heading("Exposure and subject");
     flow.facts(&[
         ("Daily exposure", format!("{} h", num(e.daily_exposure_h))),
-        ("Days per year", num(e.days_per_year)),
-        ("Age at start", format!("{} years", num(e.age_start_years))),
-        ("Years of exposure", num(f64::from(e.exposure_years))),
-        ("Age", format!("{} years", num(e.age_years))),
-        ("Body mass", format!("{} kg", num(e.body_mass_kg))),
-        ("Sex", e.sex.to_string()),
+        (
+            "Days per year",
+            format!("{}{}", num(e.days_per_year), from(|s| s.days_per_year)),
+        ),
+        (
+            "Age at start",
+            format!(
+                "{} years{}",
+                num(e.age_start_years),
+                from(|s| s.age_start_years)
+            ),
+        ),
+        (
+            "Years of exposure",
+            format!(
+                "{}{}",
+                num(f64::from(e.exposure_years)),
+                from(|s| s.exposure_years)
+            ),
+        ),
+        (
+            "Age",
+            format!("{} years{}", num(e.age_years), from(|s| s.age_years)),
+        ),
+        (
+            "Body mass",
+            format!("{} kg{}", num(e.body_mass_kg), from(|s| s.body_mass_kg)),
+        ),
+        ("Sex", format!("{}{}", e.sex, from(|s| s.sex))),
         ("Activity", or_dash(&e.activity)),
     ]);
 }

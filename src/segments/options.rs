@@ -11,6 +11,9 @@ pub struct StoredOptions {
     pub format: Format,
     pub file_name: Option<String>,
     pub units: Option<Units>,
+    /// `units` wins over the file's own (stored since the units conflict rule; absent before).
+    #[serde(default)]
+    pub units_override: bool,
     pub sample_rate_hz: Option<SampleRate>,
     pub axis_map: AxisMap,
     pub resample_irregular: bool,
@@ -26,6 +29,7 @@ impl StoredOptions {
             format,
             file_name: options.file_name.clone(),
             units: options.units,
+            units_override: options.units_override,
             sample_rate_hz: options.sample_rate,
             axis_map: options.axis_map,
             resample_irregular: options.resample_irregular,
@@ -46,6 +50,7 @@ impl StoredOptions {
             format: Some(self.format),
             file_name: self.file_name.clone(),
             units: self.units,
+            units_override: self.units_override,
             sample_rate: self.sample_rate_hz,
             axis_map: self.axis_map,
             resample_irregular: self.resample_irregular,
@@ -73,6 +78,7 @@ mod tests {
         let options = IngestOptions {
             format: Some(Format::Wav),
             units: Some(Units::G),
+            units_override: true,
             sample_rate: SampleRate::new(512.0).ok(),
             axis_map: "x=-y,y=x,z=z".parse().unwrap(),
             resample_irregular: true,

@@ -10,12 +10,62 @@ use spinedose_core::decimate::SeriesPoints;
 use spinedose_core::options::AssessmentInput;
 use sqlx::FromRow;
 
+/// What an assessment is to the operator's record.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum AssessmentKind {
+    /// An assessment of the recording as measured: the newest done one of a recording counts in its
+    /// operator's days, working life, fleet figures, PDFs and day webhooks.
+    Measured,
+    /// A what-if of a measured assessment (`baseline_assessment_id`): never counts as a measurement.
+    Scenario,
+}
+
+impl AssessmentKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Measured => "measured",
+            Self::Scenario => "scenario",
+        }
+    }
+
+    /// The kind of a request: a what-if is a scenario.
+    pub fn of(request: &AssessmentInput) -> Self {
+        if request.what_if.is_some() {
+            Self::Scenario
+        } else {
+            Self::Measured
+        }
+    }
+}
+
+impl TryFrom<String> for AssessmentKind {
+    type Error = StoreError;
+    fn try_from(s: String) -> Result<Self, StoreError> {
+        match s.as_str() {
+            "measured" => Ok(Self::Measured),
+            "scenario" => Ok(Self::Scenario),
+            _ => Err(StoreError::Corrupt(format!("assessment kind {s:?}"))),
+        }
+    }
+}
+
 /// An assessment with its result, typed (the report stays the stored JSON text: it is sent as stored).
 #[derive(Clone, Debug)]
 pub struct AssessmentRow {
     pub id: AssessmentId,
     pub recording_id: RecordingId,
     pub created_at: Timestamp,
+    pub kind: AssessmentKind,
+    /// The measured assessment a scenario varies.
+    pub baseline_assessment_id: Option<AssessmentId>,
+    /// For a measured assessment: the next done measured assessment of its recording created after it
+    /// (none for the current one and for scenarios).
+    pub superseded_by: Option<AssessmentId>,
+    /// The recording's labels, as the list's summaries and CSV show them.
+    pub operator_id: Option<String>,
+    pub vehicle_id: Option<String>,
+    pub measured_at: Option<String>,
     /// The request with every default written out.
     pub request: AssessmentInput,
     pub status: Status,
@@ -34,6 +84,13 @@ struct Row {
     id: AssessmentId,
     recording_id: RecordingId,
     created_at: Timestamp,
+    #[sqlx(try_from = "String")]
+    kind: AssessmentKind,
+    baseline_assessment_id: Option<AssessmentId>,
+    superseded_by: Option<AssessmentId>,
+    operator_id: Option<String>,
+    vehicle_id: Option<String>,
+    measured_at: Option<String>,
     request: String,
     #[sqlx(try_from = "String")]
     status: Status,
@@ -62,6 +119,12 @@ impl TryFrom<Row> for AssessmentRow {
             id: r.id,
             recording_id: r.recording_id,
             created_at: r.created_at,
+            kind: r.kind,
+            baseline_assessment_id: r.baseline_assessment_id,
+            superseded_by: r.superseded_by,
+            operator_id: r.operator_id,
+            vehicle_id: r.vehicle_id,
+            measured_at: r.measured_at,
             request,
             status: r.status,
             progress: r.progress,
@@ -89,10 +152,21 @@ pub enum Enqueue {
     QueueFull,
 }
 
+/// The outcome of deleting an assessment.
+#[derive(Debug, PartialEq, Eq)]
+pub enum AssessmentDeleted {
+    /// Deleted, with these scenarios of it.
+    Yes { scenarios: Vec<AssessmentId> },
+    NotFound,
+    /// It (or one of its scenarios) is queued or running, and no erasure was asked.
+    Busy,
+}
+
 /// Filters and cursor of an assessment list.
 #[derive(Clone, Debug, Default)]
 pub struct AssessmentFilter {
     pub status: Option<Status>,
+    pub kind: Option<AssessmentKind>,
     pub recording_id: Option<RecordingId>,
     pub operator_id: Option<String>,
     pub vehicle_id: Option<String>,
@@ -100,10 +174,27 @@ pub struct AssessmentFilter {
     pub limit: u32,
 }
 
-const SELECT_ROW: &str = "SELECT a.id, a.recording_id, a.created_at, a.request, j.status, j.progress, j.attempts, \
+/// An assessment with its job, result and recording labels. `superseded_by` is derived, never stored: the
+/// next done measured assessment of the same recording, so deleting one re-links the others by itself.
+const SELECT_ROW: &str = "SELECT a.id, a.recording_id, a.created_at, a.kind, a.baseline_assessment_id, \
+     (SELECT b.id FROM assessments b JOIN jobs jb ON jb.assessment_id = b.id \
+      WHERE a.kind = 'measured' AND b.recording_id = a.recording_id AND b.kind = 'measured' \
+      AND jb.status = 'done' AND b.id > a.id ORDER BY b.id LIMIT 1) AS superseded_by, \
+     rec.operator_id, rec.vehicle_id, rec.measured_at, \
+     a.request, j.status, j.progress, j.attempts, \
      j.started_at, j.finished_at, j.error, r.report FROM assessments a \
      JOIN jobs j ON j.assessment_id = a.id \
+     JOIN recordings rec ON rec.id = a.recording_id \
      LEFT JOIN assessment_results r ON r.assessment_id = a.id";
+
+/// Deletes one assessment (`$1`) and what refers to it, in the caller's transaction.
+const ASSESSMENT_CASCADE: [&str; 5] = [
+    "DELETE FROM assessment_idempotency_keys WHERE assessment_id = $1",
+    "DELETE FROM assessment_series WHERE assessment_id = $1",
+    "DELETE FROM assessment_results WHERE assessment_id = $1",
+    "DELETE FROM jobs WHERE assessment_id = $1",
+    "DELETE FROM assessments WHERE id = $1",
+];
 
 /// The assessment queries, one implementation for both backends.
 #[async_trait]
@@ -141,6 +232,15 @@ pub trait AssessmentRows {
         id: &AssessmentId,
         signal: &str,
     ) -> Result<Option<SeriesPoints>, StoreError>;
+
+    /// Deletes a tenant's assessment with its scenarios (their jobs, results, series, idempotency keys and
+    /// day checks), in one transaction; one queued or running is `Busy` unless `erase`.
+    async fn delete_assessment_rows(
+        &self,
+        tenant: &str,
+        id: &AssessmentId,
+        erase: bool,
+    ) -> Result<AssessmentDeleted, StoreError>;
 
     /// Jobs per status (for /metrics).
     async fn jobs_by_status(&self) -> Result<Vec<(Status, i64)>, StoreError>;
@@ -214,15 +314,23 @@ macro_rules! assessment_rows {
                     return Ok(Enqueue::QueueFull);
                 }
                 let id = AssessmentId::new();
+                let baseline = request
+                    .what_if
+                    .as_ref()
+                    .map(|w| w.baseline_assessment_id.parse::<AssessmentId>())
+                    .transpose()
+                    .map_err(|_| StoreError::Corrupt("a what-if's baseline is not an id".into()))?;
                 sqlx::query(
-                    "INSERT INTO assessments (id, tenant, recording_id, created_at, request) \
-                     VALUES ($1, $2, $3, $4, $5)",
+                    "INSERT INTO assessments (id, tenant, recording_id, created_at, request, kind, \
+                     baseline_assessment_id) VALUES ($1, $2, $3, $4, $5, $6, $7)",
                 )
                 .bind(&id)
                 .bind(tenant)
                 .bind(recording_id)
                 .bind(now())
                 .bind(&request_json)
+                .bind(AssessmentKind::of(request).as_str())
+                .bind(&baseline)
                 .execute(&mut *tx)
                 .await?;
                 sqlx::query("INSERT INTO jobs (assessment_id, status) VALUES ($1, 'queued')")
@@ -278,10 +386,11 @@ macro_rules! assessment_rows {
             ) -> Result<(Vec<AssessmentRow>, bool), StoreError> {
                 let limit = f.limit.clamp(1, 500);
                 let sql = format!(
-                    "{SELECT_ROW} JOIN recordings rec ON rec.id = a.recording_id WHERE a.tenant = $1 \
+                    "{SELECT_ROW} WHERE a.tenant = $1 \
                      AND ($2 IS NULL OR j.status = $2) AND ($3 IS NULL OR a.recording_id = $3) \
                      AND ($4 IS NULL OR rec.operator_id = $4) AND ($5 IS NULL OR rec.vehicle_id = $5) \
-                     AND ($6 IS NULL OR a.id < $6) ORDER BY a.id DESC LIMIT $7"
+                     AND ($6 IS NULL OR a.id < $6) AND ($8 IS NULL OR a.kind = $8) \
+                     ORDER BY a.id DESC LIMIT $7"
                 );
                 let rows: Vec<Row> = sqlx::query_as(sqlx::AssertSqlSafe(sql))
                     .bind(tenant)
@@ -291,6 +400,7 @@ macro_rules! assessment_rows {
                     .bind(&f.vehicle_id)
                     .bind(&f.before)
                     .bind(i64::from(limit) + 1)
+                    .bind(f.kind.map(AssessmentKind::as_str))
                     .fetch_all(&self.pool)
                     .await?;
                 let more = rows.len() > limit as usize;
@@ -325,6 +435,57 @@ macro_rules! assessment_rows {
                 .transpose()
             }
 
+            async fn delete_assessment_rows(
+                &self,
+                tenant: &str,
+                id: &AssessmentId,
+                erase: bool,
+            ) -> Result<AssessmentDeleted, StoreError> {
+                let mut tx = self.begin_write().await?;
+                let found: Option<AssessmentId> =
+                    sqlx::query_scalar("SELECT id FROM assessments WHERE tenant = $1 AND id = $2")
+                        .bind(tenant)
+                        .bind(id)
+                        .fetch_optional(&mut *tx)
+                        .await?;
+                if found.is_none() {
+                    return Ok(AssessmentDeleted::NotFound);
+                }
+                let scenarios: Vec<AssessmentId> = sqlx::query_scalar(
+                    "SELECT id FROM assessments WHERE tenant = $1 AND baseline_assessment_id = $2 \
+                     ORDER BY id",
+                )
+                .bind(tenant)
+                .bind(id)
+                .fetch_all(&mut *tx)
+                .await?;
+                let all: Vec<&AssessmentId> = std::iter::once(id).chain(&scenarios).collect();
+                if !erase {
+                    for a in &all {
+                        let status: Option<String> = sqlx::query_scalar(
+                            "SELECT status FROM jobs WHERE assessment_id = $1",
+                        )
+                        .bind(*a)
+                        .fetch_optional(&mut *tx)
+                        .await?;
+                        if matches!(status.as_deref(), Some("queued" | "running")) {
+                            return Ok(AssessmentDeleted::Busy);
+                        }
+                    }
+                }
+                for a in &all {
+                    sqlx::query("DELETE FROM webhook_day_checks WHERE assessment_id = $1")
+                        .bind(*a)
+                        .execute(&mut *tx)
+                        .await?;
+                    for sql in ASSESSMENT_CASCADE {
+                        sqlx::query(sql).bind(*a).execute(&mut *tx).await?;
+                    }
+                }
+                tx.commit().await?;
+                Ok(AssessmentDeleted::Yes { scenarios })
+            }
+
             async fn jobs_by_status(&self) -> Result<Vec<(Status, i64)>, StoreError> {
                 let rows: Vec<(String, i64)> =
                     sqlx::query_as("SELECT status, COUNT(*) FROM jobs GROUP BY status")
@@ -354,3 +515,23 @@ macro_rules! assessment_rows {
 
 assessment_rows!(SqliteDb);
 assessment_rows!(PgDb);
+
+impl super::Store {
+    /// Deletes an assessment and its scenarios (see [`AssessmentRows::delete_assessment_rows`]); this
+    /// node forgets its remembered views at once (a superseded view names the deleted one).
+    pub async fn delete_assessment(
+        &self,
+        tenant: &str,
+        id: &AssessmentId,
+        erase: bool,
+    ) -> Result<AssessmentDeleted, StoreError> {
+        let deleted = self.delete_assessment_rows(tenant, id, erase).await?;
+        if matches!(deleted, AssessmentDeleted::Yes { .. }) {
+            self.forget_done_views();
+            if erase {
+                self.scrub_after_erasure().await?;
+            }
+        }
+        Ok(deleted)
+    }
+}

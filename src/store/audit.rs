@@ -33,10 +33,14 @@ pub enum AuditAction {
     ReportExported,
     /// An operator's PDF report was downloaded.
     OperatorReportExported,
+    /// An assessment (with its scenarios, results and series) was deleted.
+    AssessmentDeleted,
+    /// An assessment was erased (`?erase=true`: even while queued or running).
+    AssessmentErased,
 }
 
 impl AuditAction {
-    const ALL: [Self; 9] = [
+    const ALL: [Self; 11] = [
         Self::KeyCreated,
         Self::KeyRevoked,
         Self::RecordingDeleted,
@@ -46,6 +50,8 @@ impl AuditAction {
         Self::DaysExported,
         Self::ReportExported,
         Self::OperatorReportExported,
+        Self::AssessmentDeleted,
+        Self::AssessmentErased,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -59,6 +65,8 @@ impl AuditAction {
             Self::DaysExported => "days_exported",
             Self::ReportExported => "report_exported",
             Self::OperatorReportExported => "operator_report_exported",
+            Self::AssessmentDeleted => "assessment_deleted",
+            Self::AssessmentErased => "assessment_erased",
         }
     }
 }

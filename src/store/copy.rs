@@ -53,6 +53,8 @@ pub struct AssessmentExport {
     pub recording_id: RecordingId,
     pub created_at: Timestamp,
     pub request: String,
+    pub kind: String,
+    pub baseline_assessment_id: Option<AssessmentId>,
     pub status: String,
     pub progress: f64,
     pub attempts: i64,
@@ -251,7 +253,8 @@ macro_rules! copy_rows {
                 limit: i64,
             ) -> Result<Vec<AssessmentExport>, StoreError> {
                 let mut rows: Vec<AssessmentExport> = sqlx::query_as(
-                    "SELECT a.id, a.tenant, a.recording_id, a.created_at, a.request, j.status, j.progress, \
+                    "SELECT a.id, a.tenant, a.recording_id, a.created_at, a.request, a.kind, \
+                     a.baseline_assessment_id, j.status, j.progress, \
                      j.attempts, j.started_at, j.finished_at, j.error, r.report, r.computed_by, r.computed_at \
                      FROM assessments a JOIN jobs j ON j.assessment_id = a.id \
                      LEFT JOIN assessment_results r ON r.assessment_id = a.id \
@@ -275,14 +278,16 @@ macro_rules! copy_rows {
             async fn import_assessment(&self, a: &AssessmentExport) -> Result<bool, StoreError> {
                 let mut tx = self.begin_write().await?;
                 let done = sqlx::query(
-                    "INSERT INTO assessments (id, tenant, recording_id, created_at, request) \
-                     VALUES ($1, $2, $3, $4, $5) ON CONFLICT (id) DO NOTHING",
+                    "INSERT INTO assessments (id, tenant, recording_id, created_at, request, kind, \
+                     baseline_assessment_id) VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (id) DO NOTHING",
                 )
                 .bind(&a.id)
                 .bind(&a.tenant)
                 .bind(&a.recording_id)
                 .bind(a.created_at)
                 .bind(&a.request)
+                .bind(&a.kind)
+                .bind(&a.baseline_assessment_id)
                 .execute(&mut *tx)
                 .await?;
                 if done.rows_affected() == 0 {

@@ -66,6 +66,20 @@ impl Default for OperatorProfile {
     }
 }
 
+impl OperatorProfile {
+    /// The profile as an assessment reads it (the fields it can fill in a request).
+    pub fn as_core(&self) -> spinedose_core::profile::Profile {
+        spinedose_core::profile::Profile {
+            sex: self.sex,
+            body_mass_kg: self.body_mass_kg,
+            birth_year: self.birth_year,
+            exposure_start_year: self.exposure_start_year,
+            retirement_age: self.retirement_age,
+            days_per_year: self.days_per_year,
+        }
+    }
+}
+
 /// A stored operator.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Operator {
@@ -142,7 +156,8 @@ pub enum OperatorDeleted {
     HasRecordings(i64),
 }
 
-/// A done assessment of one of an operator's recordings, newest assessment first per recording.
+/// A done *measured* assessment of one of an operator's recordings, newest assessment first per recording
+/// (scenarios never count in a record).
 #[derive(Clone, Debug)]
 pub struct ActivityRow {
     pub recording_id: RecordingId,
@@ -207,8 +222,23 @@ pub trait OperatorRows {
         external_id: &ExternalId,
     ) -> Result<(), StoreError>;
 
-    /// Every done assessment of the recordings labelled with `external_id`, ordered by recording and then
-    /// newest assessment first (the first row of each recording is its latest done assessment).
+    /// The tenant's operator whose `external_id` is this (a recording's `operator_id` label).
+    async fn operator_by_external_id(
+        &self,
+        tenant: &str,
+        external_id: &str,
+    ) -> Result<Option<Operator>, StoreError>;
+
+    /// The complete recordings labelled with `external_id` (id, created_at, file_name, measured_at), oldest
+    /// first: the caller picks those whose `measured_at` names no day.
+    async fn operator_recording_dates(
+        &self,
+        tenant: &str,
+        external_id: &str,
+    ) -> Result<Vec<RecordingDate>, StoreError>;
+
+    /// Every done measured assessment of the recordings labelled with `external_id`, ordered by recording
+    /// and then newest assessment first (the first row of each recording is its current assessment).
     async fn operator_activities(
         &self,
         tenant: &str,
@@ -235,7 +265,7 @@ const ACTIVITIES_SQL: &str = "SELECT rec.operator_id, rec.id, rec.measured_at, a
      JOIN assessments a ON a.recording_id = rec.id \
      JOIN jobs j ON j.assessment_id = a.id \
      JOIN assessment_results res ON res.assessment_id = a.id \
-     WHERE rec.tenant = $1 AND j.status = 'done'";
+     WHERE rec.tenant = $1 AND j.status = 'done' AND a.kind = 'measured'";
 
 type ActivityTuple = (String, RecordingId, Option<String>, AssessmentId, String);
 
@@ -252,10 +282,49 @@ fn activity_row(t: ActivityTuple) -> (String, ActivityRow) {
     )
 }
 
+/// When a recording of an operator was measured, as its label says.
+#[derive(Clone, Debug, sqlx::FromRow)]
+pub struct RecordingDate {
+    pub id: RecordingId,
+    pub created_at: Timestamp,
+    pub file_name: Option<String>,
+    pub measured_at: Option<String>,
+}
+
 macro_rules! operator_rows {
     ($backend:ty) => {
         #[async_trait]
         impl OperatorRows for $backend {
+            async fn operator_by_external_id(
+                &self,
+                tenant: &str,
+                external_id: &str,
+            ) -> Result<Option<Operator>, StoreError> {
+                let row: Option<Row> = sqlx::query_as(sqlx::AssertSqlSafe(format!(
+                    "SELECT {COLUMNS} FROM operators WHERE tenant = $1 AND external_id = $2"
+                )))
+                .bind(tenant)
+                .bind(external_id)
+                .fetch_optional(&self.pool)
+                .await?;
+                row.map(Operator::try_from).transpose()
+            }
+
+            async fn operator_recording_dates(
+                &self,
+                tenant: &str,
+                external_id: &str,
+            ) -> Result<Vec<RecordingDate>, StoreError> {
+                Ok(sqlx::query_as(
+                    "SELECT id, created_at, file_name, measured_at FROM recordings \
+                     WHERE tenant = $1 AND operator_id = $2 AND status = 'complete' ORDER BY id",
+                )
+                .bind(tenant)
+                .bind(external_id)
+                .fetch_all(&self.pool)
+                .await?)
+            }
+
             async fn create_operator(
                 &self,
                 tenant: &str,

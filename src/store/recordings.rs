@@ -19,8 +19,68 @@ pub const CHUNK_SAMPLES: usize = 64 * 1024;
 pub struct Labels {
     pub operator_id: Option<String>,
     pub vehicle_id: Option<String>,
-    /// When the recording was measured (RFC 3339 or free text, as the client sent it).
+    /// When the recording was measured (RFC 3339 or free text, as the client sent it, or the first
+    /// sample's time when the file's time column is absolute and the client sent none).
     pub measured_at: Option<String>,
+    /// Where `measured_at` came from: `request` (the upload or a PATCH) or `file`; null when undated.
+    #[serde(default)]
+    pub measured_at_source: Option<MeasuredAtSource>,
+}
+
+/// Where a recording's `measured_at` came from.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum MeasuredAtSource {
+    /// The upload's label (or `PATCH /api/v1/recordings/{id}`).
+    Request,
+    /// The file's first absolute timestamp (ISO 8601 or epoch time column).
+    File,
+}
+
+impl MeasuredAtSource {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Request => "request",
+            Self::File => "file",
+        }
+    }
+
+    fn parse(s: &str) -> Option<Self> {
+        match s {
+            "request" => Some(Self::Request),
+            "file" => Some(Self::File),
+            _ => None,
+        }
+    }
+}
+
+impl Labels {
+    /// The labels a client sent (`measured_at` from the request when it names one).
+    pub fn new(
+        operator_id: Option<String>,
+        vehicle_id: Option<String>,
+        measured_at: Option<String>,
+    ) -> Self {
+        Self {
+            measured_at_source: measured_at.as_ref().map(|_| MeasuredAtSource::Request),
+            operator_id,
+            vehicle_id,
+            measured_at,
+        }
+    }
+
+    /// These labels, dated by the file's first absolute timestamp when the client named no time.
+    pub fn dated_by(mut self, source: &SourceInfo) -> Self {
+        if self.measured_at.is_none()
+            && let Some(start) = &source.start_time
+        {
+            self.measured_at = Some(start.clone());
+            self.measured_at_source = Some(MeasuredAtSource::File);
+        }
+        self
+    }
 }
 
 /// What the store knows of a recording besides its samples (typed; the HTTP layer builds its view).
@@ -95,7 +155,7 @@ impl RecordingMeta {
         Self {
             id: RecordingId::new(),
             created_at: now(),
-            labels,
+            labels: labels.dated_by(&source),
             file_name,
             sample_rate_hz: recording.rate().hz(),
             samples: recording.len() as u64,
@@ -144,6 +204,7 @@ struct MetaRow {
     operator_id: Option<String>,
     vehicle_id: Option<String>,
     measured_at: Option<String>,
+    measured_at_source: Option<String>,
     file_name: Option<String>,
     sample_rate_hz: f64,
     samples: i64,
@@ -158,7 +219,8 @@ struct MetaRow {
     close_error: Option<String>,
 }
 
-pub(super) const META_COLUMNS: &str = "id, created_at, operator_id, vehicle_id, measured_at, file_name, sample_rate_hz, \
+pub(super) const META_COLUMNS: &str = "id, created_at, operator_id, vehicle_id, measured_at, measured_at_source, \
+     file_name, sample_rate_hz, \
      samples, duration_s, mean_x_ms2, mean_y_ms2, mean_z_ms2, source, content_sha256, status, \
      (SELECT COUNT(*) FROM recording_segments s WHERE s.recording_id = recordings.id) AS segments, close_error";
 
@@ -173,6 +235,15 @@ impl TryFrom<MetaRow> for RecordingMeta {
         let status = RecordingStatus::parse(&r.status).ok_or_else(|| {
             StoreError::Corrupt(format!("recording {}: status {:?}", r.id, r.status))
         })?;
+        let measured_at_source = r
+            .measured_at_source
+            .as_deref()
+            .map(|s| {
+                MeasuredAtSource::parse(s).ok_or_else(|| {
+                    StoreError::Corrupt(format!("recording {}: measured_at_source {s:?}", r.id))
+                })
+            })
+            .transpose()?;
         Ok(Self {
             id: r.id,
             created_at: r.created_at,
@@ -180,6 +251,7 @@ impl TryFrom<MetaRow> for RecordingMeta {
                 operator_id: r.operator_id,
                 vehicle_id: r.vehicle_id,
                 measured_at: r.measured_at,
+                measured_at_source,
             },
             file_name: r.file_name,
             sample_rate_hz: r.sample_rate_hz,
@@ -300,6 +372,14 @@ pub trait RecordingRows {
         filter: &RecordingFilter,
     ) -> Result<(Vec<RecordingMeta>, bool), StoreError>;
 
+    /// Dates a tenant's recording (`measured_at_source` becomes `request`); false when there is none.
+    async fn set_measured_at(
+        &self,
+        tenant: &str,
+        id: &RecordingId,
+        measured_at: &str,
+    ) -> Result<bool, StoreError>;
+
     /// Deletes a recording's row and chunk references, unless assessments refer to it.
     /// With `cascade`, its assessments go too (unless one is queued or running).
     async fn delete_recording_row(
@@ -339,8 +419,8 @@ macro_rules! recording_rows {
                 sqlx::query(
                     "INSERT INTO recordings (id, tenant, created_at, operator_id, vehicle_id, measured_at, file_name, \
                      sample_rate_hz, samples, chunk_samples, duration_s, mean_x_ms2, mean_y_ms2, mean_z_ms2, source, \
-                     content_sha256, status) \
-                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17)",
+                     content_sha256, status, measured_at_source) \
+                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18)",
                 )
                 .bind(&meta.id)
                 .bind(tenant)
@@ -359,6 +439,7 @@ macro_rules! recording_rows {
                 .bind(source)
                 .bind(&meta.content_sha256)
                 .bind(meta.status.as_str())
+                .bind(meta.labels.measured_at_source.map(MeasuredAtSource::as_str))
                 .execute(&mut **tx)
                 .await?;
                 Self::insert_chunk_refs(tx, &meta.id, chunks).await
@@ -485,6 +566,26 @@ macro_rules! recording_rows {
                     .map(RecordingMeta::try_from)
                     .collect::<Result<_, _>>()?;
                 Ok((items, more))
+            }
+
+            async fn set_measured_at(
+                &self,
+                tenant: &str,
+                id: &RecordingId,
+                measured_at: &str,
+            ) -> Result<bool, StoreError> {
+                let mut tx = self.begin_write().await?;
+                let done = sqlx::query(
+                    "UPDATE recordings SET measured_at = $3, measured_at_source = 'request' \
+                     WHERE tenant = $1 AND id = $2",
+                )
+                .bind(tenant)
+                .bind(id)
+                .bind(measured_at)
+                .execute(&mut *tx)
+                .await?;
+                tx.commit().await?;
+                Ok(done.rows_affected() > 0)
             }
 
             async fn delete_recording_row(

@@ -295,7 +295,7 @@ macro_rules! segment_rows {
                 let updated = sqlx::query(
                     "UPDATE recordings SET status = 'complete', sample_rate_hz = $2, samples = $3, \
                      duration_s = $4, mean_x_ms2 = $5, mean_y_ms2 = $6, mean_z_ms2 = $7, source = $8, \
-                     content_sha256 = $9, close_error = NULL \
+                     content_sha256 = $9, close_error = NULL, measured_at = $11, measured_at_source = $12 \
                      WHERE id = $1 AND status = 'open' \
                      AND (SELECT COUNT(*) FROM recording_segments WHERE recording_id = $1) = $10",
                 )
@@ -309,6 +309,8 @@ macro_rules! segment_rows {
                 .bind(source)
                 .bind(&meta.content_sha256)
                 .bind(as_i64(segments, "segments")?)
+                .bind(&meta.labels.measured_at)
+                .bind(meta.labels.measured_at_source.map(|s| s.as_str()))
                 .execute(&mut *tx)
                 .await?;
                 if updated.rows_affected() == 0 {

@@ -9,6 +9,7 @@
 //! each attempt while it holds the lease. Nothing here has a foreign key to assessments, recordings or
 //! operators, so no delete is ever blocked by a delivery.
 
+use super::assessments::AssessmentKind;
 use super::postgres::PgDb;
 use super::sqlite::SqliteDb;
 use super::{StoreError, now, now_ms};
@@ -213,6 +214,14 @@ pub trait WebhookRows {
         limit: u32,
     ) -> Result<Vec<AssessmentId>, StoreError>;
 
+    /// Inserts a day check for the tenant's `assessment` (a recording just dated into a day) when one of
+    /// its webhooks takes operator-day events; true when there is one to run.
+    async fn request_day_check(
+        &self,
+        tenant: &str,
+        assessment: &AssessmentId,
+    ) -> Result<bool, StoreError>;
+
     /// What the check of `assessment` needs; `None` when there is no such check (done already).
     async fn day_check_subject(
         &self,
@@ -368,16 +377,18 @@ macro_rules! webhook_rows {
                 job: &AssessmentId,
                 failure: Option<&JobFailure>,
             ) -> Result<(), StoreError> {
-                let row: Option<(String, RecordingId, Option<String>)> = sqlx::query_as(
-                    "SELECT a.tenant, a.recording_id, r.operator_id FROM assessments a \
-                     JOIN recordings r ON r.id = a.recording_id WHERE a.id = $1",
-                )
-                .bind(job)
-                .fetch_optional(&mut **tx)
-                .await?;
-                let Some((tenant, recording, operator)) = row else {
+                let row: Option<(String, RecordingId, Option<String>, String, Option<AssessmentId>)> =
+                    sqlx::query_as(
+                        "SELECT a.tenant, a.recording_id, r.operator_id, a.kind, a.baseline_assessment_id \
+                         FROM assessments a JOIN recordings r ON r.id = a.recording_id WHERE a.id = $1",
+                    )
+                    .bind(job)
+                    .fetch_optional(&mut **tx)
+                    .await?;
+                let Some((tenant, recording, operator, kind, baseline)) = row else {
                     return Ok(());
                 };
+                let kind = AssessmentKind::try_from(kind)?;
                 let subs = Self::subscriptions(tx, &tenant).await?;
                 if subs.is_empty() {
                     return Ok(());
@@ -392,12 +403,18 @@ macro_rules! webhook_rows {
                         AssessmentData::failed(job.clone(), recording, f),
                     ),
                 };
+                let data = data.of_kind(kind, baseline);
                 let payload = event::body(event, now(), data).map_err(encode)?;
                 Self::insert_deliveries(tx, &tenant, &subs, event, &payload, None).await?;
                 let wants_days = subs
                     .iter()
                     .any(|(_, events)| events.iter().any(|e| e.is_operator_day()));
-                if failure.is_none() && operator.is_some() && wants_days {
+                // A scenario is no measurement: it never moves, nor announces, an operator's day.
+                if failure.is_none()
+                    && kind == AssessmentKind::Measured
+                    && operator.is_some()
+                    && wants_days
+                {
                     sqlx::query(
                         "INSERT INTO webhook_day_checks (assessment_id, tenant, created_ms) \
                          VALUES ($1, $2, $3) ON CONFLICT (assessment_id) DO NOTHING",
@@ -652,6 +669,32 @@ macro_rules! webhook_rows {
                 .bind(i64::from(limit.max(1)))
                 .fetch_all(&self.pool)
                 .await?)
+            }
+
+            async fn request_day_check(
+                &self,
+                tenant: &str,
+                assessment: &AssessmentId,
+            ) -> Result<bool, StoreError> {
+                let mut tx = self.begin_write().await?;
+                let subs = Self::subscriptions(&mut tx, tenant).await?;
+                if !subs
+                    .iter()
+                    .any(|(_, events)| events.iter().any(|e| e.is_operator_day()))
+                {
+                    return Ok(false);
+                }
+                sqlx::query(
+                    "INSERT INTO webhook_day_checks (assessment_id, tenant, created_ms) \
+                     VALUES ($1, $2, $3) ON CONFLICT (assessment_id) DO NOTHING",
+                )
+                .bind(assessment)
+                .bind(tenant)
+                .bind(now_ms())
+                .execute(&mut *tx)
+                .await?;
+                tx.commit().await?;
+                Ok(true)
             }
 
             async fn day_check_subject(

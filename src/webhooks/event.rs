@@ -3,6 +3,7 @@
 
 use crate::ids::{AssessmentId, OperatorId, RecordingId};
 use crate::jobs::{FailureKind, JobFailure};
+use crate::store::assessments::AssessmentKind;
 use crate::timestamp::Timestamp;
 use serde::{Deserialize, Serialize};
 use spinedose_core::iso2631_1::Eu2002_44;
@@ -103,6 +104,11 @@ pub struct AssessmentData {
     pub recording_id: RecordingId,
     /// `done` or `failed`.
     pub status: crate::jobs::Status,
+    /// `measured`, or `scenario` for a what-if (which never counts in an operator's record).
+    pub kind: AssessmentKind,
+    /// The measured assessment a scenario varies.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_assessment_id: Option<AssessmentId>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<EventError>,
 }
@@ -113,7 +119,18 @@ impl AssessmentData {
             assessment_id,
             recording_id,
             status: crate::jobs::Status::Done,
+            kind: AssessmentKind::Measured,
+            baseline_assessment_id: None,
             error: None,
+        }
+    }
+
+    /// The same data for an assessment of `kind` (a scenario names its baseline).
+    pub fn of_kind(self, kind: AssessmentKind, baseline: Option<AssessmentId>) -> Self {
+        Self {
+            kind,
+            baseline_assessment_id: baseline,
+            ..self
         }
     }
 
@@ -126,6 +143,8 @@ impl AssessmentData {
             assessment_id,
             recording_id,
             status: crate::jobs::Status::Failed,
+            kind: AssessmentKind::Measured,
+            baseline_assessment_id: None,
             error: Some(EventError {
                 code: failure.kind,
                 detail: failure.detail.clone(),

@@ -34,6 +34,18 @@ pub async fn check_logged(store: &Store, assessment: &AssessmentId) {
     }
 }
 
+/// Checks the day of the recording whose current assessment is `assessment` again (the recording was just
+/// dated into a day): a day check when a webhook takes operator-day events, run at once.
+pub async fn recheck_logged(store: &Store, tenant: &str, assessment: &AssessmentId) {
+    match store.request_day_check(tenant, assessment).await {
+        Ok(true) => check_logged(store, assessment).await,
+        Ok(false) => {}
+        Err(e) => {
+            tracing::warn!(assessment = %assessment, error = %e, "queueing an operator-day check failed")
+        }
+    }
+}
+
 /// Runs the checks a crash left behind (older than [`SWEEP_AFTER_MS`]).
 pub async fn sweep(store: &Store) -> Result<u64, StoreError> {
     let due = store

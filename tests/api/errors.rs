@@ -151,3 +151,81 @@ async fn an_oversized_json_body_is_413_naming_the_limit() {
     assert!(p["detail"].as_str().unwrap().contains("64 KiB"), "{p}");
     app.stop().await;
 }
+
+/// The MEMS example: g in its header (`x_g`, line 2, column 2) and its first comment (`units=g`).
+const MEMS_G: &str = include_str!("../fixtures/mems_logger_400Hz_g_iso8601.csv");
+
+#[tokio::test]
+async fn units_that_contradict_the_file_are_a_located_422_unless_overridden() {
+    let app = spawn_app().await;
+    let p = problem(app.upload(MEMS_G, "text/csv", "?units=m/s2").await, 422).await;
+    assert_eq!(p["code"], "units_conflict");
+    assert_eq!((p["line"].as_u64(), p["column"].as_u64()), (Some(2), Some(2)));
+    assert_eq!(p["field"], "x_g");
+    let detail = p["detail"].as_str().unwrap();
+    assert!(detail.contains("m/s^2") && detail.contains("says g"), "{detail}");
+    // Nothing was stored by the refusal.
+    let list = app.get_json("/api/v1/recordings").await;
+    assert_eq!(list["items"].as_array().unwrap().len(), 0);
+    // The file's own units, and the override with its warning.
+    let r = app.upload(MEMS_G, "text/csv", "").await;
+    assert_eq!(r.status(), 201);
+    let as_file: serde_json::Value = r.json().await.unwrap();
+    let r = app
+        .upload(MEMS_G, "text/csv", "?units=m/s2&units_override=true")
+        .await;
+    assert_eq!(r.status(), 201);
+    let forced: serde_json::Value = r.json().await.unwrap();
+    assert!(
+        forced["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["code"] == "units_overridden"),
+        "{forced}"
+    );
+    // The detected gravity (z mean) of the file read in g is 9.80665 times the one read as m/s².
+    let z = |s: &serde_json::Value| s["detected_gravity_ms2"]["z"].as_f64().unwrap();
+    let ratio = z(&as_file) / z(&forced);
+    assert!((ratio - 9.80665).abs() < 1e-4, "{ratio}");
+    app.stop().await;
+}
+
+#[tokio::test]
+async fn unknown_query_parameters_and_two_scenarios_are_named() {
+    let app = spawn_app().await;
+    // `from` is a filter of the days, not of the assessment list.
+    let p = problem(app.get("/api/v1/assessments?from=2026-01-01").send().await.unwrap(), 400).await;
+    assert_eq!(p["code"], "unknown_parameter");
+    assert_eq!(p["field"], "from");
+    assert!(p["detail"].as_str().unwrap().contains("cursor"), "{p}");
+    // A route that takes none says so; a documented one still works.
+    let p = problem(app.get("/api/v1/recordings/x?verbose=1").send().await.unwrap(), 400).await;
+    assert_eq!(p["field"], "verbose");
+    let r = app.get("/api/v1/assessments?limit=5&kind=scenario").send().await.unwrap();
+    assert_eq!(r.status(), 200);
+    // A what-if naming two scenarios is refused by its rule, not as malformed JSON.
+    let rec = app.upload_ok(json_recording(4000, 400.0), "application/json", "").await;
+    let a: serde_json::Value = app
+        .assess(serde_json::json!({"recording_id": rec}))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let id = a["id"].as_str().unwrap().to_owned();
+    app.wait_finished(&id).await;
+    let r = app
+        .post(&format!("/api/v1/assessments/{id}/what-if"))
+        .json(&serde_json::json!({"daily_exposure_h": 2, "body_mass_kg": 90}))
+        .send()
+        .await
+        .unwrap();
+    let p = problem(r, 422).await;
+    assert_eq!(p["code"], "invalid_body");
+    let detail = p["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("exactly one of") && detail.contains("daily_exposure_h and body_mass_kg"),
+        "{detail}"
+    );
+    app.stop().await;
+}

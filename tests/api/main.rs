@@ -32,3 +32,4 @@ mod wav;
 #[path = "../support/webhooks.rs"]
 mod webhook_receiver;
 mod webhooks;
+mod week;

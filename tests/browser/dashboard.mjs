@@ -6,10 +6,16 @@
 // result, checks that every headline card shows the figure and class of the API's own report, that the
 // per-axis tables match it, that the five server plots are inline SVG with content, that a broken file
 // gets a readable problem (with its code), that a second assessment with non-default Advanced options
-// sends exactly those options, which the API's `request.options` echoes and the result page shows, and
-// that the list shows the assessments. axe-core runs on every view it visits (sign-in, form with the
-// Advanced part open, upload problem, result, result problem, list; light and dark scheme, and at phone
-// width where the layout changes), and any violation fails the test. Screenshots (desktop and 390 px
+// sends exactly those options, which the API's `request.options` echoes and the result page shows, that
+// the subject and exposure fields the operator's profile can give start empty and are sent only when typed
+// (the API's `report.subject.source` then says "request", else "operator" or "default"), that
+// the result page shows the assessment's kind and where each subject value came from (the API's
+// `report.subject.source`), and that the list shows the assessments from the API's summaries. On the
+// operator page it dates an undated recording and re-assesses an assessment the profile no longer
+// matches; then it opens a superseded assessment (the notice links to the newer one) and deletes it
+// through the confirmation. axe-core runs on every view it visits (sign-in, form with the Advanced part
+// open, upload problem, result, result problem, list, operator, superseded result, delete confirmation;
+// light and dark scheme, and at phone width where the layout changes), and any violation fails the test. Screenshots (desktop and 390 px
 // phone width) go to ARTIFACT_DIR (default tests/artifacts/). With CHANNELS_FILE (a CSV with floor and
 // head channels) it also checks the seat-isolation and model-against-the-head figures and plots of its
 // result, runs a what-if from the result page's form and checks the comparison shown against the API's.
@@ -130,6 +136,19 @@ const PLOTS = ["seat_acceleration", "l5s1_force", "seat_force", "r_by_year", "r_
 const DEFAULT_OPTIONS = { gravity_removal: "mean", integrator: "rk4", seat_contact: "linear", mass_scaling: "proportional", limits: "eu" };
 // The Advanced choices of the second assessment: every one but gravity removal off its default.
 const CHOSEN_OPTIONS = { integrator: "exact", seat_contact: "compression-only", mass_scaling: "masses-only", limits: "de" };
+// Where each subject and exposure value of a report came from (`report.subject.source`), and the page's words.
+const SOURCE_FIELDS = ["sex", "body_mass_kg", "age_years", "age_start_years", "exposure_years", "days_per_year"];
+const SOURCE_WORDS = { request: "given", operator: "operator's profile", default: "default" };
+// The form's fields for those values: the body part each goes in, and what the server takes when the field is
+// left empty and the operator's profile lacks it (DESIGN's defaults; age is age at start + years of exposure).
+const PROFILE_FIELDS = {
+  days_per_year: { part: "exposure", fallback: "240", value: () => 240 },
+  age_start_years: { part: "exposure", fallback: "20", value: () => 20 },
+  exposure_years: { part: "exposure", fallback: "45", value: () => 45 },
+  age_years: { part: "subject", fallback: "age at start + years of exposure", value: (e) => e.age_start_years + e.exposure_years },
+  body_mass_kg: { part: "subject", fallback: "75", value: () => 75 },
+  sex: { part: "subject", fallback: "male", value: () => "male" },
+};
 const OPTION_LABELS = {
   gravity_removal: "Gravity removal",
   integrator: "Spine model integrator",
@@ -194,6 +213,74 @@ async function checkOptionsShown(page, options, label) {
   }
 }
 
+/** The result page shows the API's `kind` (a scenario linking to its baseline) and its `superseded_by` notice. */
+async function checkStandingShown(page, assessment, label) {
+  const line = page.locator("#result-kind");
+  const shownKind = await line.getAttribute("data-kind");
+  const lineText = (await line.innerText()).trim().replace(/\s+/g, " ");
+  check(
+    (assessment.kind === "measured" || assessment.kind === "scenario") && shownKind === assessment.kind && (await line.isVisible()),
+    `${label}: the result shows the API's kind ${assessment.kind} (page: ${shownKind}, "${lineText}")`,
+  );
+  if (assessment.kind === "scenario") {
+    const href = await line.locator("a").first().getAttribute("href").catch(() => null);
+    check(href === `#/assessments/${encodeURIComponent(assessment.baseline_assessment_id)}`, `${label}: the scenario links to its baseline ${assessment.baseline_assessment_id} (page: ${href})`);
+  }
+  const notice = page.locator("#result-superseded");
+  if (assessment.superseded_by) {
+    const href = (await notice.isVisible()) ? await notice.locator("a").getAttribute("href") : null;
+    const text = (await notice.innerText()).trim().replace(/\s+/g, " ");
+    check(
+      href === `#/assessments/${encodeURIComponent(assessment.superseded_by)}` && /^Superseded by/.test(text),
+      `${label}: the result says it is superseded, linking to the API's superseded_by ${assessment.superseded_by}: "${text}" (${href})`,
+    );
+  } else {
+    check(await notice.isHidden(), `${label}: no "superseded" notice, as the API's superseded_by is null`);
+  }
+}
+
+/** Beside each subject and exposure value, the page says where the API's `report.subject.source` says it came from. */
+async function checkSourcesShown(page, report, label) {
+  const sources = report.subject?.source || {};
+  check(SOURCE_FIELDS.every((field) => sources[field] in SOURCE_WORDS), `${label}: the API's report.subject.source names a source for each value: ${JSON.stringify(report.subject?.source)}`);
+  for (const field of SOURCE_FIELDS) {
+    const dd = page.locator(`#inputs dd[data-source-field="${field}"]`);
+    const present = (await dd.count()) === 1;
+    const shown = present ? await dd.getAttribute("data-source") : null;
+    const text = present ? (await dd.innerText()).trim() : "";
+    const words = SOURCE_WORDS[sources[field]];
+    check(present && shown === sources[field] && text.endsWith(`(${words})`), `${label}: ${field} is marked “${words}” as the API's ${sources[field]} (page: "${text}")`);
+  }
+}
+
+/**
+ * The form sent exactly the profile fields `typed` names (field → value), and the API took those as given
+ * (`report.subject.source` "request", the value used in `report.exposure`); every field left empty is absent
+ * from the body, and the API filled it from the operator's profile or its default ("operator"/"default";
+ * a default one with the default value).
+ */
+function checkProfileFieldsSent(body, assessment, typed, label) {
+  const report = assessment.report || {};
+  const sources = report.subject?.source || {};
+  const used = report.exposure || {};
+  check(sameObject(assessment.request?.source, sources), `${label}: the API's request.source is its report.subject.source: ${JSON.stringify(assessment.request?.source)}`);
+  for (const [field, { part, value }] of Object.entries(PROFILE_FIELDS)) {
+    const sentPart = body?.[part] || {};
+    if (field in typed) {
+      check(
+        sentPart[field] === typed[field] && sources[field] === "request" && used[field] === typed[field],
+        `${label}: the typed ${field} ${typed[field]} is sent (${part}.${field}: ${JSON.stringify(sentPart[field])}) and used as given (source ${sources[field]}, value ${JSON.stringify(used[field])})`,
+      );
+    } else {
+      const filled = sources[field] === "operator" || (sources[field] === "default" && used[field] === value(used));
+      check(
+        !(field in sentPart) && filled,
+        `${label}: ${field} left empty is not sent (${part}: ${JSON.stringify(body?.[part])}) and the API filled it in (source ${sources[field]}, value ${JSON.stringify(used[field])})`,
+      );
+    }
+  }
+}
+
 /** Waits for an assessment to finish through the API (the page's own polling is not relied on). */
 async function finished(id) {
   for (let i = 0; i < 1200; i += 1) {
@@ -253,8 +340,19 @@ async function checkChannels(page) {
     );
   }
   check(await page.locator("#what-if").isHidden(), "a what-if's page offers no what-if of itself");
+  await checkStandingShown(page, whatIf, "what-if");
   await axeCheck(page, "the what-if comparison");
   await page.screenshot({ path: path.join(artifacts, "dashboard-what-if-desktop.png"), fullPage: true });
+
+  // The list tags the what-if a scenario (its summary's kind), and not its baseline.
+  await page.locator("#account").getByRole("link", { name: "Recent" }).click();
+  const scenarioRow = page.locator(`#list-table tbody tr[data-id="${whatIf.id}"]`);
+  await scenarioRow.waitFor({ state: "visible", timeout: 10_000 });
+  const tag = scenarioRow.locator('[data-tag="scenario"]');
+  check((await tag.count()) === 1 && (await tag.innerText()).trim() === "scenario", "the list tags the what-if “scenario”");
+  const baselineRow = page.locator(`#list-table tbody tr[data-id="${baseline.id}"]`);
+  check((await baselineRow.count()) === 1 && (await baselineRow.locator('[data-tag="scenario"]').count()) === 0, "and not its baseline");
+  await axeCheck(page, "the list with a scenario");
 }
 
 async function main() {
@@ -271,14 +369,22 @@ async function main() {
       if (msg.type() === "error") console.log(`     (browser console error: ${msg.text()})`);
     });
     const origin = new URL(baseUrl).origin;
-    // The bodies of the page's `POST /api/v1/assessments`, in order.
+    // The bodies of the page's `POST /api/v1/assessments`, in order; its list queries; its PATCHes and DELETEs.
     const sentBodies = [];
+    const listQueries = [];
+    const patches = [];
+    const deletes = [];
     page.on("request", (req) => {
       const url = req.url();
       if (!url.startsWith(origin) && !url.startsWith("blob:") && !url.startsWith("data:")) outsideRequests.push(url);
-      if (req.method() === "POST" && url.startsWith(origin) && new URL(url).pathname === "/api/v1/assessments") {
+      if (!url.startsWith(origin)) return;
+      const { pathname, searchParams } = new URL(url);
+      if (req.method() === "POST" && pathname === "/api/v1/assessments") {
         sentBodies.push(JSON.parse(req.postData() || "null"));
       }
+      if (req.method() === "GET" && pathname === "/api/v1/assessments") listQueries.push(searchParams);
+      if (req.method() === "PATCH") patches.push({ pathname, body: JSON.parse(req.postData() || "null") });
+      if (req.method() === "DELETE") deletes.push(pathname);
     });
 
     // 1. Sign in: a wrong key is refused with a message, the right one is accepted.
@@ -307,6 +413,22 @@ async function main() {
         .map((el) => el.name || el.id),
     );
     check(unlabelled.length === 0, `every form control has a label${unlabelled.length ? ` (not: ${unlabelled.join(", ")})` : ""}`);
+    // The fields the operator's profile can give start empty, saying (placeholder and hint) what an empty one
+    // takes; sex's first choice, "from the profile", is the empty one.
+    for (const [name, { fallback }] of Object.entries(PROFILE_FIELDS)) {
+      const info = await page.locator(`#upload-form [name="${name}"]`).evaluate((el) => ({
+        value: el.value,
+        label: el.labels[0]?.textContent.trim() ?? "",
+        placeholder: el.getAttribute("placeholder") || "",
+        hint: (el.getAttribute("aria-describedby") || "").split(/\s+/).map((ref) => document.getElementById(ref)?.textContent.trim() ?? "").join(" "),
+        first: el.tagName === "SELECT" ? [el.options[0]?.value, el.options[0]?.textContent.trim()] : null,
+      }));
+      const says = `${info.placeholder} ${info.hint} ${info.first?.[1] ?? ""}`;
+      check(
+        info.value === "" && /profile/i.test(says) && says.includes(fallback) && (!info.first || (info.first[0] === "" && /^from the profile/.test(info.first[1]))),
+        `“${info.label}” (${name}) starts empty and says an empty one takes the profile, else ${fallback}: ${info.first ? `first choice "${info.first[1]}"; ` : ""}placeholder "${info.placeholder}", hint "${info.hint}"`,
+      );
+    }
     await axeCheck(page, "the new-assessment form");
 
     // The Advanced part: collapsed at first, one labelled select per option, a first "default (…)" choice
@@ -404,6 +526,12 @@ async function main() {
     const report = assessment.report;
     check(report && typeof report === "object", "the API's assessment carries a report");
     await checkReportShown(page, report, "defaults");
+    // Measured, and the newest of its recording. The profile fields were left empty, so none is sent; the
+    // operator it names is new, with a bare profile (its days per year, else nothing): so each value comes from
+    // the profile or the default, and the page says which, as the API does.
+    await checkStandingShown(page, assessment, "defaults");
+    checkProfileFieldsSent(sentBodies[0], assessment, {}, "defaults");
+    await checkSourcesShown(page, report, "defaults");
 
     // 5. The first assessment sent no options (all at default); the API filled in every default.
     check(sentBodies.length === 1 && !("options" in (sentBodies[0] || {})) && !("gravity_removal" in (sentBodies[0] || {})), `the form sent no options when all are at default (body: ${JSON.stringify(sentBodies[0])})`);
@@ -455,8 +583,12 @@ async function main() {
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
     await page.locator("#view-new #operator").fill("op-options-test");
     await page.getByLabel("Vehicle").fill("wheel-loader-7");
-    // Off the parameter set's nominal 75 kg, so that masses-only scaling changes the spine figures.
-    await page.getByLabel("Body mass (kg)").fill("90");
+    // Off the parameter set's nominal 75 kg, so that masses-only scaling changes the spine figures; with a
+    // days per year and a sex typed too (one exposure, one subject and the select), the others left empty.
+    const typedProfile = { body_mass_kg: 90, days_per_year: 220, sex: "female" };
+    await page.getByLabel("Body mass (kg)", { exact: true }).fill("90");
+    await page.getByLabel("Days per year", { exact: true }).fill("220");
+    await page.getByLabel("Sex", { exact: true }).selectOption("female");
     await page.locator("#advanced summary").click();
     for (const [name, value] of Object.entries(CHOSEN_OPTIONS)) {
       await page.getByLabel(OPTION_LABELS[name], { exact: true }).selectOption(value);
@@ -467,9 +599,9 @@ async function main() {
     check(page.url().includes(`#/assessments/${encodeURIComponent(optionedId)}`), `the result page opened for the assessment with options, ${optionedId}`);
     const optionedBody = sentBodies[sentBodies.length - 1] || {};
     check(sameObject(optionedBody.options, CHOSEN_OPTIONS) && !("gravity_removal" in optionedBody), `the form sent exactly the chosen options: ${JSON.stringify(optionedBody.options)}`);
-    check(optionedBody.subject?.body_mass_kg === 90, `and the body mass of 90 kg (${optionedBody.subject?.body_mass_kg})`);
     const optioned = await (await api(`/api/v1/assessments/${encodeURIComponent(optionedId)}`)).json();
     check(optioned.status === "done" && optioned.report, `the API reports the assessment with options done (status ${optioned.status})`);
+    checkProfileFieldsSent(optionedBody, optioned, typedProfile, "options");
     const expectedOptions = { ...DEFAULT_OPTIONS, ...CHOSEN_OPTIONS };
     check(sameObject(optioned.request?.options, expectedOptions), `the API's request.options holds exactly ${JSON.stringify(expectedOptions)} (API: ${JSON.stringify(optioned.request?.options)})`);
     const optionedReport = optioned.report;
@@ -481,6 +613,7 @@ async function main() {
     check(changed.length > 0, `the options changed figures the page shows (${changed.join(", ") || "none"}), so the checks below cannot pass on the first result's`);
     await checkReportShown(page, optionedReport, "options");
     await checkOptionsShown(page, optioned.request?.options, "options");
+    await checkSourcesShown(page, optionedReport, "options");
     const integratorText = (await page.locator('#options-used dd[data-option="integrator"]').innerText()).trim();
     const usedIntegrator = optionedReport.spine?.integrator;
     check(
@@ -518,9 +651,23 @@ async function main() {
     check(rowText.includes("op-browser-test") && rowText.includes("wheel-loader-7"), `the list shows the assessment with operator and vehicle: "${rowText.replace(/\s+/g, " ")}"`);
     const optionedRow = page.locator(`#list-table tbody tr[data-id="${optionedId}"]`);
     check((await optionedRow.count()) === 1 && (await optionedRow.innerText()).includes("op-options-test"), "the list shows the assessment with options too");
+    // The rows come from the API's summaries (no report asked for), with their kind and figures.
+    const summaries = (await (await api("/api/v1/assessments?limit=10")).json()).items;
+    check(summaries.every((item) => !("report" in item) && typeof item.kind === "string"), "the API's list items are summaries: a kind, no report");
+    check(listQueries.length > 0 && listQueries.every((query) => !query.has("include")), `the list asks for summaries only (${listQueries.map((q) => q.toString()).join(" | ")})`);
+    const shownKinds = await page.locator("#list-table tbody tr").evaluateAll((rows) => Object.fromEntries(rows.map((r) => [r.dataset.id, r.dataset.kind])));
+    check(summaries.every((item) => shownKinds[item.id] === item.kind), `each row carries the API's kind: ${summaries.map((item) => `${item.kind}/${shownKinds[item.id]}`).join(", ")}`);
+    const mine = summaries.find((item) => item.id === id);
+    const cells = await row.locator("td").allInnerTexts();
+    check(
+      Boolean(mine) && sameToThreeFigures(cells[3].split(/\s/)[0], mine.s_ed_mpa) && sameToThreeFigures(cells[4].split(/\s/)[0], mine.a8_ms2),
+      `the row shows the summary's S_ed ${mine?.s_ed_mpa} and A(8) ${mine?.a8_ms2}: ${cells.slice(3, 5).join(" | ")}`,
+    );
+    check((await row.locator('[data-tag="scenario"]').count()) === 0, "a measured assessment has no “scenario” tag");
     await axeCheck(page, "the list");
 
     // 11. Paging: ten more assessments of the same recording push ours to the second page (10 a page).
+    const moreIds = [];
     for (let i = 0; i < 10; i += 1) {
       const response = await fetch(new URL("/api/v1/assessments", baseUrl), {
         method: "POST",
@@ -528,6 +675,7 @@ async function main() {
         body: JSON.stringify({ recording_id: assessment.recording_id }),
       });
       if (response.status !== 202) throw new Error(`POST /api/v1/assessments: HTTP ${response.status} ${await response.text()}`);
+      moreIds.push((await response.json()).id);
     }
     const apiPage1 = await (await api("/api/v1/assessments?limit=10")).json();
     const apiPage2 = await (await api(`/api/v1/assessments?limit=10&cursor=${encodeURIComponent(apiPage1.next_cursor)}`)).json();
@@ -575,6 +723,9 @@ async function main() {
       if (state.status === "failed" || waited > RESULT_TIMEOUT_MS) throw new Error(`the second activity's assessment: ${JSON.stringify(state)}`);
       await new Promise((resolve) => setTimeout(resolve, 250));
     }
+    // The ten of step 11 done too, so that the recording's current assessment stays put while the page and
+    // the API are compared.
+    for (const more of moreIds) await finished(more);
     const operators = (await (await api("/api/v1/operators?sort=risk&limit=20")).json()).items;
     const me = operators.find((o) => o.external_id === "op-browser-test");
     const patched = await fetch(new URL(`/api/v1/operators/${me.id}`, baseUrl), {
@@ -583,6 +734,13 @@ async function main() {
       body: JSON.stringify({ birth_year: 1980, exposure_start_year: 2005, display_name: "Browser Test" }),
     });
     check(patched.status === 200, `the operator takes a birth year (HTTP ${patched.status})`);
+    // A recording of the operator without a date: the upload names none and the file's times are relative.
+    const undatedForm = new FormData();
+    undatedForm.append("metadata", new Blob([JSON.stringify({ operator_id: "op-browser-test", vehicle_id: "haul-truck-2" })], { type: "application/json" }));
+    undatedForm.append("file", new Blob([await readFile(examplePath)], { type: "text/csv" }), "undated.csv");
+    const undatedUpload = await fetch(new URL("/api/v1/recordings", baseUrl), { method: "POST", headers: { Authorization: `Bearer ${apiKey}` }, body: undatedForm });
+    const undated = await undatedUpload.json();
+    check(undatedUpload.status === 201 && !undated.measured_at, `a recording without a date is stored (HTTP ${undatedUpload.status}, measured_at ${undated.measured_at})`);
     const ranked = (await (await api("/api/v1/operators?sort=risk&limit=20")).json()).items;
     await page.locator("#account").getByRole("link", { name: "Operators" }).click();
     await page.locator(`#fleet-table tbody tr[data-id="${me.id}"]`).waitFor({ state: "visible", timeout: 10_000 });
@@ -631,9 +789,96 @@ async function main() {
     await axeCheck(page, "the operator page, 390 px wide");
     await page.setViewportSize({ width: 1280, height: 900 });
 
+    // 13. The operator page lists the undated recording (with the API's warning) and the assessments the
+    // profile no longer matches (the birth year above changes the age that was taken from the defaults).
+    const meNow = await (await api(`/api/v1/operators/${me.id}`)).json();
+    check((meNow.undated_recordings || []).some((r) => r.recording_id === undated.id), `the API lists the recording as undated: ${JSON.stringify(meNow.undated_recordings)}`);
+    const undatedItem = page.locator(`#operator-undated-list li[data-recording-id="${undated.id}"]`);
+    const undatedWarning = (meNow.warnings || []).find((w) => w.code === "undated_recordings");
+    const warningShown = (await page.locator("#operator-undated-warning").innerText()).trim();
+    check(
+      (await undatedItem.count()) === 1 && Boolean(undatedWarning) && warningShown.toLowerCase() === String(undatedWarning.message).trim().toLowerCase(),
+      `the page lists it under “Undated recordings” with the API's warning: "${warningShown}"`,
+    );
+    const shownMismatches = await page.locator("#operator-mismatch-list > li").evaluateAll((items) => items.map((li) => li.dataset.assessmentId));
+    const mismatches = meNow.profile_mismatches || [];
+    // The assessments of step 11 and the haul truck's took age at start, years of exposure and age from the
+    // defaults; the profile now gives others (born 1980, exposed since 2005).
+    check(mismatches.length > 0, `the API lists assessments that no longer match the profile (${mismatches.length})`);
+    check(
+      JSON.stringify(shownMismatches) === JSON.stringify(mismatches.map((m) => m.assessment_id)) && (await page.locator("#operator-mismatches").isVisible()) === mismatches.length > 0,
+      `the page lists the API's ${mismatches.length} assessment(s) that no longer match the profile: ${mismatches.map((m) => `${m.assessment_id} (${(m.fields || []).join(", ")})`).join("; ")}`,
+    );
+
+    // Dating it from the page: a PATCH with RFC 3339 UTC, then the page reloads without it.
+    await undatedItem.getByLabel(/was measured/).fill(`${localDay}T09:00`);
+    await undatedItem.getByRole("button", { name: /^Set the date/ }).click();
+    await page.waitForFunction(
+      ([want, rec]) => document.body.dataset.operatorReady === want && !document.querySelector(`#operator-undated-list li[data-recording-id="${rec}"]`),
+      [me.id, undated.id],
+      { timeout: 20_000 },
+    );
+    const sentDate = patches.find((p) => p.pathname === `/api/v1/recordings/${undated.id}`)?.body?.measured_at;
+    const localNine = await page.evaluate((text) => new Date(text).getTime(), `${localDay}T09:00`);
+    check(typeof sentDate === "string" && /Z$/.test(sentDate) && Date.parse(sentDate) === localNine, `the page sent measured_at ${sentDate} (UTC) for the local ${localDay} 09:00`);
+    const dated = await (await api(`/api/v1/recordings/${undated.id}`)).json();
+    check(Date.parse(dated.measured_at) === localNine && dated.measured_at_source === "request", `the API's recording is dated ${dated.measured_at} (${dated.measured_at_source})`);
+    const noticeShown = (await page.locator("#operator-notice").innerText()).trim();
+    check(/is dated/.test(noticeShown), `the page says so: "${noticeShown}"`);
+
+    // Re-assessing the first mismatch from the page: the new assessment of its recording opens, filled from the profile.
+    if (mismatches.length > 0) {
+      const target = mismatches[0];
+      const before = await (await api(`/api/v1/assessments/${encodeURIComponent(target.assessment_id)}`)).json();
+      await page.locator(`#operator-mismatch-list > li[data-assessment-id="${target.assessment_id}"]`).getByRole("button", { name: /^Re-assess/ }).click();
+      await page.waitForFunction(
+        (old) => location.hash.startsWith("#/assessments/") && document.body.dataset.resultReady && document.body.dataset.resultReady !== old,
+        target.assessment_id,
+        { timeout: RESULT_TIMEOUT_MS },
+      );
+      const reId = await page.evaluate(() => document.body.dataset.resultReady);
+      const reBody = sentBodies[sentBodies.length - 1] || {};
+      const re = await (await api(`/api/v1/assessments/${encodeURIComponent(reId)}`)).json();
+      check(
+        reBody.recording_id === target.recording_id && re.recording_id === target.recording_id && re.kind === "measured" && re.status === "done",
+        `“Re-assess” started and opened a new measured assessment ${reId} of recording ${target.recording_id} (body: ${JSON.stringify(reBody)})`,
+      );
+      check(re.request?.exposure?.daily_exposure_h === before.request?.exposure?.daily_exposure_h, `it keeps the daily exposure the old one was given (${before.request?.exposure?.daily_exposure_h} h; new: ${re.request?.exposure?.daily_exposure_h} h)`);
+      check(Object.values(re.report?.subject?.source || {}).includes("operator"), `it takes values from the operator's profile now: ${JSON.stringify(re.report?.subject?.source)}`);
+      await checkSourcesShown(page, re.report, "re-assessed");
+      const after = await (await api(`/api/v1/operators/${me.id}`)).json();
+      check(!(after.profile_mismatches || []).some((m) => m.recording_id === target.recording_id), "the operator no longer lists that recording as not matching the profile");
+    }
+
+    // 14. A superseded assessment (step 11's assessments of the same recording came after it): the notice
+    // links to the newer one; then it is deleted through the confirmation, and the page goes to the list.
+    const old = await (await api(`/api/v1/assessments/${encodeURIComponent(id)}`)).json();
+    check(Boolean(old.superseded_by) && old.superseded_by !== id, `the API says the first assessment is superseded (by ${old.superseded_by})`);
+    await page.goto(`${baseUrl}#/assessments/${encodeURIComponent(id)}`);
+    await page.waitForFunction((want) => document.body.dataset.resultReady === want, id, { timeout: RESULT_TIMEOUT_MS });
+    await checkStandingShown(page, old, "superseded");
+    await axeCheck(page, "the result page of a superseded assessment");
+    await page.getByRole("button", { name: "Delete assessment" }).click();
+    const confirmBox = page.locator("#delete-confirm");
+    check(await confirmBox.isVisible(), "“Delete assessment” asks for a confirmation first");
+    check(deletes.length === 0, "nothing is deleted before the confirmation");
+    await axeCheck(page, "the delete confirmation");
+    await page.locator("#result-delete").screenshot({ path: path.join(artifacts, "dashboard-delete-confirm.png") });
+    await page.getByRole("button", { name: "Cancel" }).click();
+    check((await confirmBox.isHidden()) && deletes.length === 0, "“Cancel” closes it, and nothing is deleted");
+    await page.getByRole("button", { name: "Delete assessment" }).click();
+    await page.getByRole("button", { name: "Yes, delete it" }).click();
+    await page.locator("#view-list").waitFor({ state: "visible", timeout: 10_000 });
+    await page.waitForFunction(() => /deleted/i.test(document.querySelector("#list-notice")?.textContent || ""), null, { timeout: 10_000 });
+    const gone = await fetch(new URL(`/api/v1/assessments/${encodeURIComponent(id)}`, baseUrl), { headers: { Authorization: `Bearer ${apiKey}` } });
+    check(
+      JSON.stringify(deletes) === JSON.stringify([`/api/v1/assessments/${encodeURIComponent(id)}`]) && gone.status === 404 && page.url().endsWith("#/assessments"),
+      `the confirmed delete sent DELETE ${deletes.join(", ")}, the API no longer has it (HTTP ${gone.status}), and the page is the list`,
+    );
+
     if (channelsPath) await checkChannels(page);
 
-    check(axeViews.length >= 17, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
+    check(axeViews.length >= 19, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
     check(pageErrors.length === 0, `no script errors in the page${pageErrors.length ? `: ${pageErrors.join(" | ")}` : ""}`);
     check(outsideRequests.length === 0, `nothing fetched from outside the server${outsideRequests.length ? `: ${outsideRequests.join(", ")}` : ""}`);
     await context.close();

@@ -4,7 +4,7 @@
 
 import assert from "node:assert/strict";
 import test from "node:test";
-import { explainProblem, num, progressFraction, riskClass } from "../../static/format.js";
+import { explainProblem, num, progressFraction, riskClass, shortId, sourceLabel, subjectFieldLabel, utcFromLocalInput } from "../../static/format.js";
 
 test("figures are shown to three significant figures", () => {
   assert.equal(num(0.123456), "0.123");
@@ -113,4 +113,47 @@ test("an unknown code falls back to the type's words, and shows the code all the
   assert.deepEqual(explained, { title: "The recording could not be read", lines: ["Odd file"], code: "some_new_reason" });
   const busy = explainProblem({ status: 503, problem: { type: "/problems/queue-full", code: "not_yet_known", title: "Service Unavailable", detail: "" } });
   assert.equal(busy.title, "The server is busy");
+});
+
+test("a delete refused while the assessment runs says so, with what to do", () => {
+  const busy = explainProblem({
+    status: 409,
+    problem: { type: "/problems/conflict", code: "assessment_busy", title: "Conflict", status: 409, detail: "the assessment is queued" },
+  });
+  assert.deepEqual(busy, {
+    title: "The assessment is still being computed",
+    lines: ["The assessment is queued", "It, or a what-if scenario of it, is queued or running: wait until that is done or has failed, then delete it."],
+    code: "assessment_busy",
+  });
+});
+
+test("where a subject value came from, in words", () => {
+  assert.equal(sourceLabel("request"), "given");
+  assert.equal(sourceLabel("operator"), "operator's profile");
+  assert.equal(sourceLabel("default"), "default");
+  assert.equal(sourceLabel(undefined), null);
+  assert.equal(sourceLabel("some_new_source"), "some new source");
+  assert.equal(subjectFieldLabel("body_mass_kg"), "body mass");
+  assert.equal(subjectFieldLabel("subject.age_years"), "age");
+  assert.equal(subjectFieldLabel("exposure.age_start_years"), "age at start");
+  assert.equal(subjectFieldLabel("exposure_years"), "years of exposure");
+  assert.equal(subjectFieldLabel("days_per_year"), "days per year");
+  assert.equal(subjectFieldLabel("sex"), "sex");
+});
+
+test("a local date-time field becomes RFC 3339 UTC, whole seconds without a fraction", () => {
+  const sent = utcFromLocalInput("2026-03-04T09:00");
+  assert.match(sent, /^\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:00Z$/);
+  // The same instant as the reader's local 4 March 2026, 09:00.
+  const back = new Date(sent);
+  assert.deepEqual([back.getFullYear(), back.getMonth(), back.getDate(), back.getHours(), back.getMinutes()], [2026, 2, 4, 9, 0]);
+  assert.match(utcFromLocalInput("2026-03-04T09:00:30.5"), /^2026-03-0[345]T\d{2}:\d{2}:30\.500Z$/);
+  assert.equal(utcFromLocalInput(""), null);
+  assert.equal(utcFromLocalInput("4 March"), null);
+  assert.equal(utcFromLocalInput("2026-13-40T09:00"), null);
+});
+
+test("ids are shortened to eight characters, short ones kept whole", () => {
+  assert.equal(shortId("0192f0a3-1234-7abc-8def-000000000000"), "0192f0a3…");
+  assert.equal(shortId("abc"), "abc");
 });

@@ -174,6 +174,8 @@ pub struct HeaderLayout {
     pub extras: [Option<usize>; 6],
     /// The unit all three acceleration columns agree on, if any announces one.
     pub units_hint: Option<Units>,
+    /// The first acceleration column whose name announces it (where a conflict points).
+    pub units_hint_column: Option<usize>,
     /// Whether the time column's name says milliseconds (`_ms`, `[ms]`, `millis`). Unix stamps are told
     /// apart by magnitude instead (ms ≥ 1e11, s ≥ 1e8), as `unix` names carry either.
     pub time_name_says_ms: bool,
@@ -231,6 +233,14 @@ pub fn layout_from_header(names: &[String]) -> Result<HeaderLayout, String> {
         [Some(a), None, None] | [None, Some(a), None] | [None, None, Some(a)] => Some(*a),
         _ => None,
     };
+    let units_hint_column = units_hint.and_then(|_| {
+        accel
+            .iter()
+            .zip(&hints)
+            .filter(|(_, h)| h.is_some())
+            .map(|(&i, _)| i)
+            .min()
+    });
     let time_name_says_ms = time.is_some_and(|i| {
         let toks = tokens(&names[i]);
         let lower = names[i].to_lowercase();
@@ -244,6 +254,7 @@ pub fn layout_from_header(names: &[String]) -> Result<HeaderLayout, String> {
         accel,
         extras,
         units_hint,
+        units_hint_column,
         time_name_says_ms,
     })
 }

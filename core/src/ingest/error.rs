@@ -52,6 +52,8 @@ pub enum IngestErrorKind {
     InvalidScale,
     /// A WAV channel list (`channels`) that does not fit the file.
     InvalidChannels,
+    /// The request names units the file contradicts (a header hint, a `units=` comment, JSON `units`).
+    UnitsConflict,
 }
 
 impl IngestErrorKind {
@@ -80,6 +82,7 @@ impl IngestErrorKind {
             Self::InvalidWav => "invalid_wav",
             Self::InvalidScale => "invalid_scale",
             Self::InvalidChannels => "invalid_channels",
+            Self::UnitsConflict => "units_conflict",
         }
     }
 }

@@ -6,7 +6,7 @@
 //! column.
 
 use super::error::{IngestError, IngestErrorKind};
-use super::units::Units;
+use super::units::{FileUnits, Units, UnitsChoice, choose};
 use super::{Columns, IngestOptions};
 use crate::Channel;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
@@ -230,7 +230,7 @@ fn scale_in_place(v: &mut [f32], scale: f64, name: &str) -> Result<(), IngestErr
 pub(super) fn read_json<R: Read>(
     reader: R,
     options: &IngestOptions,
-) -> Result<(Columns, Units, bool, Option<f64>), IngestError> {
+) -> Result<(Columns, UnitsChoice, Option<f64>), IngestError> {
     let path: Path = RefCell::new(None);
     let reader = std::io::BufReader::with_capacity(1 << 16, reader);
     let mut de = serde_json::Deserializer::from_reader(reader);
@@ -249,10 +249,14 @@ pub(super) fn read_json<R: Read>(
         })?),
         None => None,
     };
-    let (units, assumed) = match (options.units, file_units) {
-        (Some(u), _) | (None, Some(u)) => (u, false),
-        (None, None) => (Units::Ms2, true),
-    };
+    let file_units = file_units.map(|units| FileUnits {
+        units,
+        place: "the JSON body's \"units\"",
+        line: None,
+        column: None,
+        field: Some("units".into()),
+    });
+    let units = choose(options.units, file_units, options.units_override)?;
     let [x, y, z] = body.axes;
     let mut axes = Vec::with_capacity(3);
     for (v, name) in [(x, "x"), (y, "y"), (z, "z")] {
@@ -280,7 +284,7 @@ pub(super) fn read_json<R: Read>(
             ),
         ));
     }
-    let scale = units.to_ms2();
+    let scale = units.units.to_ms2();
     let mut extras = Vec::new();
     for (channel, v) in Channel::EXTRA.into_iter().zip(body.extras) {
         let Some(mut v) = v else { continue };
@@ -311,7 +315,6 @@ pub(super) fn read_json<R: Read>(
             extras,
         },
         units,
-        assumed,
         body.rate,
     ))
 }

@@ -125,8 +125,11 @@ pub struct IngestOptions {
     /// `None`: from `file_name`'s extension, else sniffed from the content.
     pub format: Option<Format>,
     pub file_name: Option<String>,
-    /// `None`: from header hints or JSON `units`; m/s² with a warning when nothing says.
+    /// `None`: from header hints or JSON `units`; m/s² with a warning when nothing says. Units the file
+    /// contradicts are refused (`units_conflict`) unless `units_override`.
     pub units: Option<Units>,
+    /// Read in `units` even where the file names others (the report warns `units_overridden`).
+    pub units_override: bool,
     /// Needed without a time column and for raw; with timestamps it must agree within 1 %.
     pub sample_rate: Option<SampleRate>,
     pub axis_map: AxisMap,
@@ -212,20 +215,20 @@ pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded
     let reader = std::io::Cursor::new(prefix).chain(reader);
     match format {
         Format::Csv => {
-            let (columns, units, assumed, time) = csv::read_csv(reader, options)?;
-            assemble(columns, units, assumed, time, None, Format::Csv, options)
+            let (columns, units, time) = csv::read_csv(reader, options)?;
+            assemble(columns, units, time, None, Format::Csv, options)
         }
         Format::Json => {
-            let (columns, units, assumed, rate) = json::read_json(reader, options)?;
-            assemble(columns, units, assumed, None, rate, Format::Json, options)
+            let (columns, units, rate) = json::read_json(reader, options)?;
+            assemble(columns, units, None, rate, Format::Json, options)
         }
         Format::RawF32Le => {
             let columns = raw::read_raw(reader, options)?;
-            let units = options.units.unwrap_or(Units::Ms2);
+            // Raw samples carry no units of their own: nothing to contradict.
+            let units = units::choose(options.units, None, false)?;
             assemble(
                 columns,
                 units,
-                options.units.is_none(),
                 None,
                 None,
                 Format::RawF32Le,
@@ -234,10 +237,14 @@ pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded
         }
         Format::Wav => {
             let wav = wav::read_wav(reader, options)?;
+            let units = units::UnitsChoice {
+                units: wav.units,
+                assumed: wav.units_assumed,
+                overridden: None,
+            };
             let mut decoded = assemble(
                 wav.columns,
-                wav.units,
-                wav.units_assumed,
+                units,
                 None,
                 Some(wav.rate_hz),
                 Format::Wav,
@@ -266,8 +273,7 @@ fn rate_error(e: RecordingError) -> IngestError {
 /// Rate, interpolation of irregular stamps, axis mapping and the source summary.
 fn assemble(
     columns: Columns,
-    units: Units,
-    units_assumed: bool,
+    units: units::UnitsChoice,
     time: Option<TimeInfo>,
     file_rate_hz: Option<f64>,
     format: Format,
@@ -282,8 +288,13 @@ fn assemble(
     if rows == 0 {
         return Err(IngestError::empty());
     }
-    let mut warnings = Vec::new();
-    if units_assumed {
+    let units::UnitsChoice {
+        units,
+        assumed,
+        overridden,
+    } = units;
+    let mut warnings: Vec<Warning> = overridden.into_iter().collect();
+    if assumed {
         warnings.push(Warning::new(
             "units_assumed",
             "nothing in the file or the request names the units: m/s² assumed",

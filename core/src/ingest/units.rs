@@ -1,14 +1,16 @@
 //! Acceleration units of a source file and the hints in column names that reveal them.
 
+use super::error::{IngestError, IngestErrorKind};
 use crate::G_MS2;
+use crate::Warning;
 use serde::{Deserialize, Serialize};
 
 /// Units of the acceleration values in a file; everything downstream is m/s².
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub enum Units {
-    /// m/s² (also accepted as `m/s²`, `ms2`, `m/s^2`).
-    #[serde(rename = "m/s2", alias = "m/s²", alias = "ms2", alias = "m/s^2")]
+    /// m/s², written `m/s^2` in machine-readable text (also accepted as `m/s2`, `m/s²`, `ms2`).
+    #[serde(rename = "m/s^2", alias = "m/s2", alias = "m/s²", alias = "ms2")]
     Ms2,
     /// Standard gravity, g = 9.80665 m/s².
     #[serde(rename = "g")]
@@ -30,7 +32,7 @@ impl Units {
 
     pub fn as_str(self) -> &'static str {
         match self {
-            Self::Ms2 => "m/s2",
+            Self::Ms2 => "m/s^2",
             Self::G => "g",
             Self::Mg => "mg",
         }
@@ -62,7 +64,7 @@ impl std::fmt::Display for Units {
 
 /// Error of [`Units::from_str`](std::str::FromStr).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown units {0:?}: expected \"m/s2\", \"g\" or \"mg\"")]
+#[error("unknown units {0:?}: expected \"m/s^2\" (or \"m/s2\"), \"g\" or \"mg\"")]
 pub struct UnknownUnits(pub String);
 
 impl std::str::FromStr for Units {
@@ -99,6 +101,78 @@ pub fn hint_from_column_name(name: &str) -> Option<Units> {
             _ => None,
         },
         _ => None,
+    }
+}
+
+/// Where a file names its units (the place a conflict's problem points at).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct FileUnits {
+    pub units: Units,
+    /// How the message names the place: "the header", "a # comment", "the JSON body's \"units\"".
+    pub place: &'static str,
+    pub line: Option<u64>,
+    pub column: Option<u64>,
+    pub field: Option<String>,
+}
+
+/// The units the samples are read in, and what the report says of them.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct UnitsChoice {
+    pub units: Units,
+    /// Nothing in the file or the request named the units (m/s² assumed).
+    pub assumed: bool,
+    /// The request's units won over the file's (`units_override`).
+    pub overridden: Option<Warning>,
+}
+
+/// The request's units, else the file's, else m/s² assumed. A request that contradicts the file is refused
+/// where the file says otherwise, unless `override_file` (then the request's units are read, with a
+/// `units_overridden` warning): a g file read as m/s² is a dose 9.8 times too small.
+pub(crate) fn choose(
+    requested: Option<Units>,
+    file: Option<FileUnits>,
+    override_file: bool,
+) -> Result<UnitsChoice, IngestError> {
+    let named = |units| UnitsChoice {
+        units,
+        assumed: false,
+        overridden: None,
+    };
+    match (requested, file) {
+        (Some(r), Some(f)) if r != f.units => {
+            let said = format!(
+                "the request says {r} but {} says {}",
+                f.place, f.units
+            );
+            if !override_file {
+                let mut e = IngestError::new(
+                    IngestErrorKind::UnitsConflict,
+                    format!(
+                        "units conflict: {said}; drop the request's units to read the file's, or send \
+                         units_override=true (CLI --units-override) to read the samples in {r} anyway"
+                    ),
+                );
+                e.line = f.line;
+                e.column = f.column;
+                e.field = f.field;
+                return Err(e);
+            }
+            Ok(UnitsChoice {
+                units: r,
+                assumed: false,
+                overridden: Some(Warning::new(
+                    "units_overridden",
+                    format!("{said}; the samples were read in {r}, as units_override asked"),
+                )),
+            })
+        }
+        (Some(r), _) => Ok(named(r)),
+        (None, Some(f)) => Ok(named(f.units)),
+        (None, None) => Ok(UnitsChoice {
+            units: Units::Ms2,
+            assumed: true,
+            overridden: None,
+        }),
     }
 }
 
@@ -143,7 +217,7 @@ mod tests {
         assert_eq!("ms2".parse::<Units>(), Ok(Units::Ms2));
         assert_eq!("mg".parse::<Units>(), Ok(Units::Mg));
         assert!("furlong".parse::<Units>().is_err());
-        assert_eq!(serde_json::to_string(&Units::Ms2).unwrap(), "\"m/s2\"");
+        assert_eq!(serde_json::to_string(&Units::Ms2).unwrap(), "\"m/s^2\"");
         assert_eq!(
             serde_json::from_str::<Units>("\"m/s²\"").unwrap(),
             Units::Ms2

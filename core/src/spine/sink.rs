@@ -19,7 +19,7 @@ pub fn unit(signal: &str) -> &'static str {
     if signal.ends_with("_force") {
         "N"
     } else {
-        "m/s2"
+        "m/s^2"
     }
 }
 

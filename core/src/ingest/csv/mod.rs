@@ -36,7 +36,7 @@ mod tests;
 use super::error::IngestError;
 use super::lines::{LineSink, for_each_row};
 use super::time::RESOLUTION_ROWS;
-use super::units::{Units, hint_from_comment};
+use super::units::{Units, UnitsChoice, hint_from_comment};
 use super::{Columns, IngestOptions, TimeInfo};
 use parallel::Tuning;
 pub use preamble::{CsvPreamble, csv_preamble};
@@ -46,8 +46,8 @@ use std::io::Read;
 /// The reader's state between lines.
 struct State<'o> {
     options: &'o IngestOptions,
-    /// Units a `#` comment before the header names.
-    comment_units: Option<Units>,
+    /// Units a `#` comment before the header names, and its line.
+    comment_units: Option<(Units, u64)>,
     header: Option<Header>,
     layout: Option<Layout>,
     samples: [Vec<f32>; 3],
@@ -85,7 +85,8 @@ impl State<'_> {
         }
         if let Some(comment) = trimmed.strip_prefix(b"#") {
             if self.comment_units.is_none() && self.header.is_none() {
-                self.comment_units = hint_from_comment(&String::from_utf8_lossy(comment));
+                self.comment_units = hint_from_comment(&String::from_utf8_lossy(comment))
+                    .map(|units| (units, line_no));
             }
             return Ok(());
         }
@@ -120,7 +121,7 @@ impl State<'_> {
         )
     }
 
-    fn finish(self) -> Result<(Columns, Units, bool, Option<TimeInfo>), IngestError> {
+    fn finish(self) -> Result<(Columns, UnitsChoice, Option<TimeInfo>), IngestError> {
         let Some(layout) = self.layout else {
             return Err(IngestError::empty());
         };
@@ -151,7 +152,6 @@ impl State<'_> {
                 extras,
             },
             layout.units,
-            layout.units_assumed,
             time,
         ))
     }
@@ -212,7 +212,7 @@ impl LineSink for Sink<'_> {
 pub(super) fn read_csv<R: Read>(
     reader: R,
     options: &IngestOptions,
-) -> Result<(Columns, Units, bool, Option<TimeInfo>), IngestError> {
+) -> Result<(Columns, UnitsChoice, Option<TimeInfo>), IngestError> {
     read_csv_tuned(reader, options, Tuning::default())
 }
 
@@ -221,7 +221,7 @@ fn read_csv_tuned<R: Read>(
     mut reader: R,
     options: &IngestOptions,
     tuning: Tuning,
-) -> Result<(Columns, Units, bool, Option<TimeInfo>), IngestError> {
+) -> Result<(Columns, UnitsChoice, Option<TimeInfo>), IngestError> {
     let mut state = State {
         options,
         comment_units: None,

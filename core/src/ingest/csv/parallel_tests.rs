@@ -33,8 +33,8 @@ fn blocks_of(block: usize) -> Tuning {
 fn decode_tuned(reader: impl Read, options: &IngestOptions, tuning: Tuning) -> (Outcome, Vec<u64>) {
     MERGED.with(|m| m.borrow_mut().clear());
     let got =
-        read_csv_tuned(reader, options, tuning).and_then(|(columns, units, assumed, time)| {
-            assemble(columns, units, assumed, time, None, Format::Csv, options)
+        read_csv_tuned(reader, options, tuning).and_then(|(columns, units, time)| {
+            assemble(columns, units, time, None, Format::Csv, options)
         });
     (got, MERGED.with(|m| m.take()))
 }

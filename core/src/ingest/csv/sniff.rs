@@ -6,7 +6,7 @@ use crate::ingest::IngestOptions;
 use crate::ingest::columns::{HeaderLayout, layout_from_header};
 use crate::ingest::error::{IngestError, IngestErrorKind};
 use crate::ingest::time::{TimeColumn, TimeKind, parse_iso8601};
-use crate::ingest::units::Units;
+use crate::ingest::units::{FileUnits, Units, UnitsChoice, choose};
 
 /// What a column of a data row feeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,6 +20,8 @@ pub(super) enum Role {
 
 /// A header line: its column names, its separator and what the names say.
 pub(super) struct Header {
+    /// Its physical line.
+    pub line_no: u64,
     pub names: Vec<String>,
     pub sep: u8,
     pub layout: HeaderLayout,
@@ -37,9 +39,8 @@ pub(super) struct Layout {
     pub accel_columns: [usize; 3],
     /// The column of each extra channel present, by position in [`crate::Channel::EXTRA`].
     pub extra_columns: [Option<usize>; 6],
-    pub units: Units,
-    /// Nothing in the file or the request named the units.
-    pub units_assumed: bool,
+    /// The units read in, and what the report says of them.
+    pub units: UnitsChoice,
     /// To m/s².
     pub scale: f64,
     pub time: Option<TimeColumn>,
@@ -77,14 +78,20 @@ impl Header {
             .collect();
         let layout = layout_from_header(&names)
             .map_err(|m| IngestError::new(IngestErrorKind::MissingColumns, m).at_line(line_no))?;
-        Ok(Self { names, sep, layout })
+        Ok(Self {
+            line_no,
+            names,
+            sep,
+            layout,
+        })
     }
 }
 
 impl Layout {
     /// Decides the layout at the first data row (`line`, split into `fields` with `sep`), from the header
     /// if there was one, else from the column count (`t,x,y,z` or `x,y,z`). Units: the request, then the
-    /// header's hint, then a `#` comment's; m/s² assumed when nothing says.
+    /// header's hint, then a `#` comment's (at its line); m/s² assumed when nothing says. A request that
+    /// contradicts the file is refused unless overridden.
     pub(super) fn decide(
         line_no: u64,
         line: &[u8],
@@ -92,20 +99,39 @@ impl Layout {
         fields: &[Vec<u8>],
         header: Option<Header>,
         options: &IngestOptions,
-        comment_units: Option<Units>,
+        comment_units: Option<(Units, u64)>,
     ) -> Result<Self, IngestError> {
         let decimal_comma = sep != b',' && line.contains(&b',');
         let decimal = if decimal_comma { b',' } else { b'.' };
-        let (names, header_layout) = match header {
-            Some(h) => (h.names, h.layout),
-            None => headless(line_no, fields.len())?,
+        let (header_line, names, header_layout) = match header {
+            Some(h) => (Some(h.line_no), h.names, h.layout),
+            None => {
+                let (names, layout) = headless(line_no, fields.len())?;
+                (None, names, layout)
+            }
         };
-        let (units, units_assumed) = match (options.units, header_layout.units_hint, comment_units)
-        {
-            (Some(u), _, _) => (u, false),
-            (None, Some(u), _) | (None, None, Some(u)) => (u, false),
-            (None, None, None) => (Units::Ms2, true),
-        };
+        let from_header = header_layout.units_hint.map(|units| {
+            let column = header_layout.units_hint_column;
+            FileUnits {
+                units,
+                place: "the header",
+                line: header_line,
+                column: column.map(|c| c as u64 + 1),
+                field: column.and_then(|c| names.get(c).cloned()),
+            }
+        });
+        let from_comment = comment_units.map(|(units, line)| FileUnits {
+            units,
+            place: "a # comment",
+            line: Some(line),
+            column: None,
+            field: None,
+        });
+        let units = choose(
+            options.units,
+            from_header.or(from_comment),
+            options.units_override,
+        )?;
         let expected_fields = names.len();
         let mut roles = vec![Role::Skip; expected_fields];
         for (axis, &col) in header_layout.accel.iter().enumerate() {
@@ -168,9 +194,8 @@ impl Layout {
             accel_columns: header_layout.accel,
             extra_columns: header_layout.extras,
             names,
+            scale: units.units.to_ms2(),
             units,
-            units_assumed,
-            scale: units.to_ms2(),
             time,
         })
     }
@@ -197,6 +222,7 @@ fn headless(line_no: u64, fields: usize) -> Result<(Vec<String>, HeaderLayout), 
         accel: if fields == 4 { [1, 2, 3] } else { [0, 1, 2] },
         extras: [None; 6],
         units_hint: None,
+        units_hint_column: None,
         time_name_says_ms: false,
     };
     Ok((names, layout))
