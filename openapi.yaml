@@ -12,8 +12,10 @@ paths:
       - assessments
       summary: List assessments, newest first.
       description: |-
-        With `Accept: text/csv`, one row per assessment with its headline figures (the columns below), and the
-        next page's address in a `Link: <…>; rel="next"` header.
+        Items are summaries (ids, kind, status, the recording's labels, headline figures); `?include=report` adds
+        each report. With `Accept: text/csv`, one row per *measured* assessment (unless `kind` says otherwise)
+        with its headline figures (the columns below), and the next page's address in a `Link: <…>;
+        rel="next"` header.
       operationId: list_assessments
       parameters:
       - name: status
@@ -21,6 +23,21 @@ paths:
         required: false
         schema:
           $ref: '#/components/schemas/Status'
+      - name: kind
+        in: query
+        description: '`measured` or `scenario` (default: both; the CSV: `measured`).'
+        required: false
+        schema:
+          $ref: '#/components/schemas/AssessmentKind'
+      - name: include
+        in: query
+        description: '`report`: each item carries its report (the list''s items are summaries otherwise).'
+        required: false
+        schema:
+          type: string
+          description: What a list item carries beyond its summary.
+          enum:
+          - report
       - name: recording_id
         in: query
         required: false
@@ -59,7 +76,7 @@ paths:
           minimum: 1
       responses:
         '200':
-          description: 'One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis'' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model''s maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%).'
+          description: 'One page of assessments. As text/csv (`Accept: text/csv`): a header line, then one row per assessment, newest first; figures as in the report JSON (full precision, SI units in the names), empty when not done or when the section is null. Columns: `id`, `recording_id`; `status` (queued|running|done|failed); `created_at`, `finished_at` (RFC 3339); `a8_ms2` daily A(8) = the highest axis (Directive 2002/44/EC Annex A.1, k included) and `a8_axis`; `a8_x_ms2`, `a8_y_ms2`, `a8_z_ms2` each axis'' A_j(8); `vdv_ms175` daily VDV (highest axis, k included, m/s^1.75) and `vdv_axis`; `eu_a8`, `eu_vdv` the classes below_action|above_action|above_limit of the profile used; `s_ed_mpa` ISO 2631-5:2004 daily compressive dose S_ed and `s_ed_risk` (low|moderate|high); `r` the 2004 risk factor R at the end of the exposure years and `r_risk`; `s_d_2018_mpa`, `r_2018`, `p_injury_2018` ISO 2631-5:2018 Annex C S_d, R and the injury probability P (0..1); `l5s1_force_max_n` the spine model''s maximum L5/S1 compression force (static + dynamic, N); `irf_max_percent` the maximum injury risk factor of the model route (%); `kind` measured|scenario and `baseline_assessment_id` (a scenario''s); the recording''s `operator_id`, `vehicle_id` and `measured_at`; the request''s `activity`.'
           headers:
             RateLimit:
               schema:
@@ -72,7 +89,7 @@ paths:
           content:
             application/json:
               schema:
-                $ref: '#/components/schemas/Page_AssessmentView'
+                $ref: '#/components/schemas/Page_AssessmentSummary'
             text/csv:
               schema:
                 type: string
@@ -263,6 +280,86 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '404':
           description: No such assessment for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: The tenant's request rate is at its limit (`rate_limited`, see Retry-After and RateLimit)
+          headers:
+            RateLimit:
+              schema:
+                type: string
+              description: 'The tenant''s current service limit on this node (draft-ietf-httpapi-ratelimit-headers): `"default";r=<requests available now>;t=<seconds until one more>`'
+            RateLimit-Policy:
+              schema:
+                type: string
+              description: 'The tenant''s request-rate policy (draft-ietf-httpapi-ratelimit-headers): `"default";q=<requests per minute>;w=60`'
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
+    delete:
+      tags:
+      - assessments
+      summary: Delete an assessment, with its scenarios (results, series).
+      description: |-
+        When it was its recording's current measured assessment, the previous done measured one is current
+        again (or the recording has none): the operator's days, working life, fleet figures and PDFs follow at
+        once. Refused with 409 `assessment_busy` while it or a scenario of it is queued or running, unless
+        `erase=true`. Audited.
+      operationId: delete_assessment
+      parameters:
+      - name: id
+        in: path
+        description: Assessment id
+        required: true
+        schema:
+          type: string
+      - name: erase
+        in: query
+        description: 'Erase: delete even while it (or a scenario of it) is queued or running; audited as an erasure.'
+        required: false
+        schema:
+          type: boolean
+      responses:
+        '204':
+          description: Deleted (erased with `erase=true`)
+          headers:
+            RateLimit:
+              schema:
+                type: string
+              description: 'The tenant''s current service limit on this node (draft-ietf-httpapi-ratelimit-headers): `"default";r=<requests available now>;t=<seconds until one more>`'
+            RateLimit-Policy:
+              schema:
+                type: string
+              description: 'The tenant''s request-rate policy (draft-ietf-httpapi-ratelimit-headers): `"default";q=<requests per minute>;w=60`'
+        '400':
+          description: '`erase` is not `true` or `false`, or an unknown query parameter'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such assessment for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: It or a scenario of it is queued or running (`assessment_busy`)
           content:
             application/problem+json:
               schema:
@@ -1620,10 +1717,20 @@ paths:
           $ref: '#/components/schemas/Format'
       - name: units
         in: query
-        description: '`m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s².'
+        description: |-
+          `m/s2`, `g` or `mg`; inferred from the header or defaulting to m/s². Units that contradict the
+          file's own (a `_g` header, a `# units=` comment, JSON `units`) are refused (`units_conflict`).
         required: false
         schema:
           $ref: '#/components/schemas/Units'
+      - name: units_override
+        in: query
+        description: |-
+          Read the samples in `units` even where the file names others; the report warns
+          `units_overridden`.
+        required: false
+        schema:
+          type: boolean
       - name: sample_rate_hz
         in: query
         description: Required for raw-f32le and for CSV without a time column; above 0, at most 100 000 Hz.
@@ -1969,6 +2076,95 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '409':
           description: Assessments refer to the recording (`recording_in_use`), or with `cascade` one is queued or running (`recording_busy`)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: The tenant's request rate is at its limit (`rate_limited`, see Retry-After and RateLimit)
+          headers:
+            RateLimit:
+              schema:
+                type: string
+              description: 'The tenant''s current service limit on this node (draft-ietf-httpapi-ratelimit-headers): `"default";r=<requests available now>;t=<seconds until one more>`'
+            RateLimit-Policy:
+              schema:
+                type: string
+              description: 'The tenant''s request-rate policy (draft-ietf-httpapi-ratelimit-headers): `"default";q=<requests per minute>;w=60`'
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
+    patch:
+      tags:
+      - recordings
+      summary: 'Date a recording (`measured_at`), e.g. one uploaded without a time: it joins its operator''s day at once.'
+      description: |-
+        `measured_at_source` becomes `request`. The day's `operator.day_*` webhooks are checked as after an
+        assessment. Assessments already done keep their figures; the age an operator's profile gives follows
+        the new year only in a new assessment.
+      operationId: patch_recording
+      parameters:
+      - name: id
+        in: path
+        description: Recording id
+        required: true
+        schema:
+          type: string
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/RecordingPatch'
+        required: true
+      responses:
+        '200':
+          description: The recording, dated
+          headers:
+            RateLimit:
+              schema:
+                type: string
+              description: 'The tenant''s current service limit on this node (draft-ietf-httpapi-ratelimit-headers): `"default";r=<requests available now>;t=<seconds until one more>`'
+            RateLimit-Policy:
+              schema:
+                type: string
+              description: 'The tenant''s request-rate policy (draft-ietf-httpapi-ratelimit-headers): `"default";q=<requests per minute>;w=60`'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/RecordingSummary'
+        '400':
+          description: The body is not JSON
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: Missing or invalid API key
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such recording for this tenant
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: Not application/json
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: '`measured_at` is not an RFC 3339 time, or a field is unknown (`field` names it)'
           content:
             application/problem+json:
               schema:
@@ -2707,6 +2903,13 @@ components:
           $ref: '#/components/schemas/ExposureInput'
         options:
           $ref: '#/components/schemas/OptionsInput'
+        source:
+          oneOf:
+          - $ref: '#/components/schemas/SubjectSources'
+            description: |-
+              Where each subject and exposure figure came from (request, the operator's profile or the default);
+              absent: `request` for the fields given, `default` for the others.
+          - type: 'null'
         subject:
           $ref: '#/components/schemas/SubjectInput'
         what_if:
@@ -2717,6 +2920,94 @@ components:
               the scenario; absent on every other assessment.
           - type: 'null'
       additionalProperties: false
+    AssessmentKind:
+      type: string
+      description: What an assessment is to the operator's record.
+      enum:
+      - measured
+      - scenario
+    AssessmentSummary:
+      type: object
+      description: |-
+        An assessment in a list: what it is, whose, and its headline figures (the report with
+        `?include=report`).
+      required:
+      - id
+      - kind
+      - status
+      - recording_id
+      - created_at
+      properties:
+        a8_ms2:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A(8), the highest axis, m/s^2 (null until done, or without an ISO 2631-1 section).
+        activity:
+          type:
+          - string
+          - 'null'
+          description: '`exposure.activity`, if the request named one.'
+        baseline_assessment_id:
+          oneOf:
+          - $ref: '#/components/schemas/AssessmentId'
+            description: A scenario's baseline (null for a measured assessment).
+          - type: 'null'
+        created_at:
+          $ref: '#/components/schemas/Timestamp'
+        finished_at:
+          oneOf:
+          - $ref: '#/components/schemas/Timestamp'
+          - type: 'null'
+        id:
+          $ref: '#/components/schemas/AssessmentId'
+        kind:
+          $ref: '#/components/schemas/AssessmentKind'
+        measured_at:
+          type:
+          - string
+          - 'null'
+        operator_id:
+          type:
+          - string
+          - 'null'
+          description: The recording's labels.
+        r:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: ISO 2631-5:2004 R at the end of the exposure years.
+        recording_id:
+          $ref: '#/components/schemas/RecordingId'
+        report:
+          oneOf:
+          - $ref: '#/components/schemas/Report'
+            description: The report (with `?include=report`, once done).
+          - type: 'null'
+        s_ed_mpa:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: ISO 2631-5:2004 S_ed, MPa.
+        status:
+          $ref: '#/components/schemas/Status'
+        superseded_by:
+          oneOf:
+          - $ref: '#/components/schemas/AssessmentId'
+          - type: 'null'
+        vdv_ms175:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Daily VDV, the highest axis, m/s^1.75.
+        vehicle_id:
+          type:
+          - string
+          - 'null'
     AssessmentView:
       type: object
       description: An assessment and, when done, its report.
@@ -2728,15 +3019,16 @@ components:
       - attempts
       - created_at
       - request
+      - kind
       properties:
         attempts:
           type: integer
           format: int64
         baseline_assessment_id:
-          type:
-          - string
-          - 'null'
-          description: The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
+          oneOf:
+          - $ref: '#/components/schemas/AssessmentId'
+            description: The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
+          - type: 'null'
         created_at:
           $ref: '#/components/schemas/Timestamp'
         error:
@@ -2750,6 +3042,11 @@ components:
           - type: 'null'
         id:
           $ref: '#/components/schemas/AssessmentId'
+        kind:
+          $ref: '#/components/schemas/AssessmentKind'
+          description: |-
+            `measured`, or `scenario` for a what-if: only measured assessments count in an operator's days,
+            working life, fleet figures, PDFs and day webhooks.
         progress:
           type: number
           format: double
@@ -2763,13 +3060,22 @@ components:
           - type: 'null'
         request:
           $ref: '#/components/schemas/AssessmentInput'
-          description: The request with every default written out.
+          description: |-
+            The request with every default written out; `source` says where each subject and exposure
+            figure came from (the request, the recording's operator or the default).
         started_at:
           oneOf:
           - $ref: '#/components/schemas/Timestamp'
           - type: 'null'
         status:
           $ref: '#/components/schemas/Status'
+        superseded_by:
+          oneOf:
+          - $ref: '#/components/schemas/AssessmentId'
+            description: |-
+              For a measured assessment: the next done measured assessment of the same recording, which
+              replaced it in the operator's record (null while this one is the current one, and for scenarios).
+          - type: 'null'
     AuditAction:
       type: string
       description: What was done.
@@ -2783,6 +3089,8 @@ components:
       - days_exported
       - report_exported
       - operator_report_exported
+      - assessment_deleted
+      - assessment_erased
     AuditEvent:
       type: object
       description: One audit event.
@@ -3823,7 +4131,14 @@ components:
           type:
           - string
           - 'null'
-          description: When the recording was measured (RFC 3339 or free text, as the client sent it).
+          description: |-
+            When the recording was measured (RFC 3339 or free text, as the client sent it, or the first
+            sample's time when the file's time column is absolute and the client sent none).
+        measured_at_source:
+          oneOf:
+          - $ref: '#/components/schemas/MeasuredAtSource'
+            description: 'Where `measured_at` came from: `request` (the upload or a PATCH) or `file`; null when undated.'
+          - type: 'null'
         operator_id:
           type:
           - string
@@ -3922,6 +4237,12 @@ components:
       enum:
       - proportional
       - masses-only
+    MeasuredAtSource:
+      type: string
+      description: Where a recording's `measured_at` came from.
+      enum:
+      - request
+      - file
     ModelFitReport:
       type: object
       description: The report of a fit (the fitted set itself is returned beside it).
@@ -4178,6 +4499,9 @@ components:
       - retirement_age
       - days_per_year
       - created_at
+      - undated_recordings
+      - profile_mismatches
+      - warnings
       properties:
         birth_year:
           type:
@@ -4219,6 +4543,13 @@ components:
           - $ref: '#/components/schemas/Last30Days'
             description: The recorded days of the last 30 (today included, UTC); null when `figures_problem` says why.
           - type: 'null'
+        profile_mismatches:
+          type: array
+          items:
+            $ref: '#/components/schemas/ProfileMismatch'
+          description: |-
+            Current assessments whose subject the profile no longer gives (the profile changed since):
+            re-assessing the recording (`POST /api/v1/assessments {recording_id}`) makes them follow it.
         r_at_retirement:
           type:
           - number
@@ -4238,6 +4569,18 @@ components:
           oneOf:
           - $ref: '#/components/schemas/Sex'
           - type: 'null'
+        undated_recordings:
+          type: array
+          items:
+            $ref: '#/components/schemas/UndatedRecording'
+          description: |-
+            Recordings whose `measured_at` names no day: they count in no day until dated
+            (`PATCH /api/v1/recordings/{id}`).
+        warnings:
+          type: array
+          items:
+            $ref: '#/components/schemas/Warning'
+          description: '`undated_recordings` while there are any, saying how to date them.'
     OptionsInput:
       type: object
       description: |-
@@ -4279,7 +4622,7 @@ components:
             description: 'The buttock–seat contact: `linear` (default) or `compression-only`.'
           - type: 'null'
       additionalProperties: false
-    Page_AssessmentView:
+    Page_AssessmentSummary:
       type: object
       description: Cursor pagination envelope.
       required:
@@ -4289,57 +4632,86 @@ components:
           type: array
           items:
             type: object
-            description: An assessment and, when done, its report.
+            description: |-
+              An assessment in a list: what it is, whose, and its headline figures (the report with
+              `?include=report`).
             required:
             - id
-            - recording_id
+            - kind
             - status
-            - progress
-            - attempts
+            - recording_id
             - created_at
-            - request
             properties:
-              attempts:
-                type: integer
-                format: int64
-              baseline_assessment_id:
+              a8_ms2:
+                type:
+                - number
+                - 'null'
+                format: double
+                description: A(8), the highest axis, m/s^2 (null until done, or without an ISO 2631-1 section).
+              activity:
                 type:
                 - string
                 - 'null'
-                description: The assessment a what-if varies (`POST /api/v1/assessments/{id}/what-if`); absent otherwise.
+                description: '`exposure.activity`, if the request named one.'
+              baseline_assessment_id:
+                oneOf:
+                - $ref: '#/components/schemas/AssessmentId'
+                  description: A scenario's baseline (null for a measured assessment).
+                - type: 'null'
               created_at:
                 $ref: '#/components/schemas/Timestamp'
-              error:
-                oneOf:
-                - $ref: '#/components/schemas/Problem'
-                  description: Why the assessment failed.
-                - type: 'null'
               finished_at:
                 oneOf:
                 - $ref: '#/components/schemas/Timestamp'
                 - type: 'null'
               id:
                 $ref: '#/components/schemas/AssessmentId'
-              progress:
-                type: number
+              kind:
+                $ref: '#/components/schemas/AssessmentKind'
+              measured_at:
+                type:
+                - string
+                - 'null'
+              operator_id:
+                type:
+                - string
+                - 'null'
+                description: The recording's labels.
+              r:
+                type:
+                - number
+                - 'null'
                 format: double
-                description: 0..1.
+                description: ISO 2631-5:2004 R at the end of the exposure years.
               recording_id:
                 $ref: '#/components/schemas/RecordingId'
               report:
                 oneOf:
                 - $ref: '#/components/schemas/Report'
-                  description: The report when status is done (the same object `spinedose analyze` prints).
+                  description: The report (with `?include=report`, once done).
                 - type: 'null'
-              request:
-                $ref: '#/components/schemas/AssessmentInput'
-                description: The request with every default written out.
-              started_at:
-                oneOf:
-                - $ref: '#/components/schemas/Timestamp'
-                - type: 'null'
+              s_ed_mpa:
+                type:
+                - number
+                - 'null'
+                format: double
+                description: ISO 2631-5:2004 S_ed, MPa.
               status:
                 $ref: '#/components/schemas/Status'
+              superseded_by:
+                oneOf:
+                - $ref: '#/components/schemas/AssessmentId'
+                - type: 'null'
+              vdv_ms175:
+                type:
+                - number
+                - 'null'
+                format: double
+                description: Daily VDV, the highest axis, m/s^1.75.
+              vehicle_id:
+                type:
+                - string
+                - 'null'
         next_cursor:
           type:
           - string
@@ -4463,6 +4835,9 @@ components:
             - retirement_age
             - days_per_year
             - created_at
+            - undated_recordings
+            - profile_mismatches
+            - warnings
             properties:
               birth_year:
                 type:
@@ -4504,6 +4879,13 @@ components:
                 - $ref: '#/components/schemas/Last30Days'
                   description: The recorded days of the last 30 (today included, UTC); null when `figures_problem` says why.
                 - type: 'null'
+              profile_mismatches:
+                type: array
+                items:
+                  $ref: '#/components/schemas/ProfileMismatch'
+                description: |-
+                  Current assessments whose subject the profile no longer gives (the profile changed since):
+                  re-assessing the recording (`POST /api/v1/assessments {recording_id}`) makes them follow it.
               r_at_retirement:
                 type:
                 - number
@@ -4523,6 +4905,18 @@ components:
                 oneOf:
                 - $ref: '#/components/schemas/Sex'
                 - type: 'null'
+              undated_recordings:
+                type: array
+                items:
+                  $ref: '#/components/schemas/UndatedRecording'
+                description: |-
+                  Recordings whose `measured_at` names no day: they count in no day until dated
+                  (`PATCH /api/v1/recordings/{id}`).
+              warnings:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Warning'
+                description: '`undated_recordings` while there are any, saying how to date them.'
         next_cursor:
           type:
           - string
@@ -4762,6 +5156,7 @@ components:
       - method_not_allowed
       - bad_request
       - invalid_query
+      - unknown_parameter
       - malformed_body
       - invalid_body
       - invalid_input
@@ -4797,6 +5192,7 @@ components:
       - segment_out_of_order
       - close_raced
       - assessment_not_done
+      - assessment_busy
       - operator_exists
       - operator_has_recordings
       - day_exceeds_24h
@@ -4828,6 +5224,7 @@ components:
       - invalid_wav
       - invalid_scale
       - invalid_channels
+      - units_conflict
       - invalid_stored_request
       - computation_panicked
       - attempts_exhausted
@@ -4835,6 +5232,25 @@ components:
       - not_ready
       - insufficient_storage
       - internal
+    ProfileMismatch:
+      type: object
+      description: A current assessment whose figures the operator's profile would now give otherwise.
+      required:
+      - assessment_id
+      - recording_id
+      - fields
+      properties:
+        assessment_id:
+          $ref: '#/components/schemas/AssessmentId'
+        fields:
+          type: array
+          items:
+            type: string
+          description: |-
+            The subject and exposure fields (`body_mass_kg`, `age_years`, …) that were not requested and
+            differ from what the profile gives now.
+        recording_id:
+          $ref: '#/components/schemas/RecordingId'
     Readiness:
       type: object
       description: '`/readyz`: each component the node needs.'
@@ -4852,6 +5268,20 @@ components:
     RecordingId:
       type: string
       format: uuid
+    RecordingPatch:
+      type: object
+      description: What a PATCH of a recording changes.
+      required:
+      - measured_at
+      properties:
+        measured_at:
+          type: string
+          format: date-time
+          description: |-
+            When it was measured, RFC 3339 (`2026-03-04T08:00:00Z`): its UTC date is the operator's day the
+            recording belongs to.
+          maxLength: 200
+      additionalProperties: false
     RecordingStatus:
       type: string
       description: 'Where a recording is in its life: only a complete one can be assessed.'
@@ -5000,6 +5430,11 @@ components:
           oneOf:
           - $ref: '#/components/schemas/SpineReport'
           - type: 'null'
+        subject:
+          oneOf:
+          - $ref: '#/components/schemas/SubjectSection'
+            description: Where each subject and exposure figure came from (absent in reports stored before it was kept).
+          - type: 'null'
         validation:
           oneOf:
           - $ref: '#/components/schemas/ValidationSection'
@@ -5056,7 +5491,9 @@ components:
             type: number
             format: double
             description: '`{"body_mass_kg": 95}`: the same signal for another operator.'
-      description: 'One what-if scenario, as a client writes it: exactly one of the three.'
+      description: |-
+        One what-if scenario, as a client writes it: exactly one of the three. Read through [`ScenarioBody`], so
+        a body naming two is refused by that rule, not as malformed JSON.
     SeatContact:
       type: string
       description: Buttock–seat contact law.
@@ -5202,6 +5639,13 @@ components:
         step_s:
           type: number
           format: double
+    Source:
+      type: string
+      description: Where one figure of the subject or exposure came from.
+      enum:
+      - request
+      - operator
+      - default
     SourceInfo:
       type: object
       description: Where the samples came from and what the parser decided.
@@ -5358,6 +5802,38 @@ components:
             description: '`male` (default) or `female`: ISO 2631-5:2018 Annex C''s reference subject.'
           - type: 'null'
       additionalProperties: false
+    SubjectSection:
+      type: object
+      description: 'Where the figures of `exposure` came from: the request, the recording''s operator or the default.'
+      required:
+      - source
+      properties:
+        source:
+          $ref: '#/components/schemas/SubjectSources'
+    SubjectSources:
+      type: object
+      description: Where each subject and exposure figure of an assessment came from.
+      required:
+      - sex
+      - body_mass_kg
+      - age_years
+      - age_start_years
+      - exposure_years
+      - days_per_year
+      properties:
+        age_start_years:
+          $ref: '#/components/schemas/Source'
+        age_years:
+          $ref: '#/components/schemas/Source'
+        body_mass_kg:
+          $ref: '#/components/schemas/Source'
+        days_per_year:
+          $ref: '#/components/schemas/Source'
+        exposure_years:
+          $ref: '#/components/schemas/Source'
+        sex:
+          $ref: '#/components/schemas/Source'
+      additionalProperties: false
     Suspension:
       type: object
       description: |-
@@ -5404,11 +5880,31 @@ components:
           type: number
           format: double
           description: '|H1|, output over input acceleration.'
+    UndatedRecording:
+      type: object
+      description: A recording of the operator whose `measured_at` names no day.
+      required:
+      - recording_id
+      - created_at
+      properties:
+        created_at:
+          $ref: '#/components/schemas/Timestamp'
+        file_name:
+          type:
+          - string
+          - 'null'
+        measured_at:
+          type:
+          - string
+          - 'null'
+          description: The label as sent, when it is not an RFC 3339 time.
+        recording_id:
+          $ref: '#/components/schemas/RecordingId'
     Units:
       type: string
       description: Units of the acceleration values in a file; everything downstream is m/s².
       enum:
-      - m/s2
+      - m/s^2
       - g
       - mg
     UploadCoding:

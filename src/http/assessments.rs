@@ -139,7 +139,7 @@ pub struct AssessmentSummary {
     pub kind: AssessmentKind,
     pub status: Status,
     pub recording_id: RecordingId,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// A scenario's baseline (null for a measured assessment).
     pub baseline_assessment_id: Option<AssessmentId>,
     pub superseded_by: Option<AssessmentId>,
     pub created_at: Timestamp,
@@ -324,7 +324,13 @@ pub(super) async fn queue(
     super::tenant_limits::check_queued(ctx, tenant, key.as_deref()).await?;
     let idempotency = match key {
         Some(key) => {
-            let request_json = serde_json::to_string(&request)
+            // What is computed, not how each figure was arrived at: a retry that spells out a default
+            // (or gives the profile's own value) is the same request.
+            let computed = AssessmentInput {
+                source: None,
+                ..request.clone()
+            };
+            let request_json = serde_json::to_string(&computed)
                 .map_err(|e| ApiError::Internal(format!("request not serialisable: {e}")))?;
             Some(Idempotency::for_assessment(
                 key,
@@ -431,6 +437,7 @@ pub struct ListAssessmentsQuery {
     /// `measured` or `scenario` (default: both; the CSV: `measured`).
     pub kind: Option<AssessmentKind>,
     /// `report`: each item carries its report (the list's items are summaries otherwise).
+    #[param(inline)]
     pub include: Option<Include>,
     pub recording_id: Option<RecordingId>,
     /// The recording's operator.

@@ -5,7 +5,7 @@ use crate::helpers::spawn_app;
 const FIXTURE: &str = include_str!("../fixtures/seatpad_generic_1000Hz_ms2.csv");
 
 /// Where each CSV column's value is in the JSON view of an assessment.
-const COLUMNS: [(&str, &str); 23] = [
+const COLUMNS: [(&str, &str); 29] = [
     ("id", "/id"),
     ("recording_id", "/recording_id"),
     ("status", "/status"),
@@ -29,6 +29,12 @@ const COLUMNS: [(&str, &str); 23] = [
     ("p_injury_2018", "/report/iso2631_5_2018/p_injury"),
     ("l5s1_force_max_n", "/report/spine/l5s1_force_n/max"),
     ("irf_max_percent", "/report/irf/model/max_percent"),
+    ("kind", "/kind"),
+    ("baseline_assessment_id", "/baseline_assessment_id"),
+    ("operator_id", "/operator_id"),
+    ("vehicle_id", "/vehicle_id"),
+    ("measured_at", "/measured_at"),
+    ("activity", "/activity"),
 ];
 
 async fn csv(app: &crate::helpers::TestApp, query: &str) -> (Vec<Vec<String>>, Option<String>) {
@@ -75,7 +81,7 @@ async fn the_csv_list_has_the_json_figures_row_by_row() {
         assert_eq!(app.wait_finished(&id).await["status"], "done");
         ids.push(id);
     }
-    let json = app.get_json("/api/v1/assessments").await;
+    let json = app.get_json("/api/v1/assessments?include=report").await;
     let (rows, link) = csv(&app, "").await;
     assert!(link.is_none(), "one page: {link:?}");
     let header: Vec<&str> = COLUMNS.iter().map(|(c, _)| *c).collect();
@@ -94,6 +100,8 @@ async fn the_csv_list_has_the_json_figures_row_by_row() {
                     assert_eq!(got, n.as_f64().unwrap(), "{column}");
                 }
                 serde_json::Value::String(s) => assert_eq!(value, s, "{column}"),
+                // A label the recording lacks is an empty cell.
+                serde_json::Value::Null => assert_eq!(value, "", "{column}"),
                 other => panic!("{column}: {other}"),
             }
         }

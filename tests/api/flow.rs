@@ -128,7 +128,9 @@ async fn upload_assess_poll_report_equals_the_cli_for_every_option() {
         );
     }
     let last = app
-        .get_json(&format!("/api/v1/assessments?recording_id={id}&limit=1"))
+        .get_json(&format!(
+            "/api/v1/assessments?recording_id={id}&limit=1&include=report"
+        ))
         .await;
     let report = &last["items"][0]["report"];
     assert_eq!(report["spine"]["integrator"], "exact");
