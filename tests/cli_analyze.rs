@@ -314,7 +314,11 @@ fn every_documented_value_of_every_enumerated_option_is_accepted() {
                 // The seatpad file's header says m/s²: other units would contradict it.
                 ("units", _) => {
                     let dir = tempfile::tempdir().unwrap();
-                    let p = write(dir.path(), "r.csv", "x,y,z\n0,0,1\n0.1,0,1\n0,0.1,1\n0,0,1.1\n");
+                    let p = write(
+                        dir.path(),
+                        "r.csv",
+                        "x,y,z\n0,0,1\n0.1,0,1\n0,0.1,1\n0,0,1.1\n",
+                    );
                     analyze(&[&p, "--units", value, "--sample-rate", "200"])
                 }
                 _ => analyze(&[json.to_str().unwrap(), &format!("--{flag}"), value]),
@@ -397,7 +401,9 @@ fn a_pcm_wav_is_analysed_with_its_header_rate_and_scale() {
 #[test]
 fn units_that_contradict_the_file_exit_2_naming_where_unless_overridden() {
     // The MEMS example: `# …; units=g; …` on line 1, the header `timestamp,x_g,y_g,z_g` on line 2.
-    let mems = fixture("mems_logger_400Hz_g_iso8601.csv").display().to_string();
+    let mems = fixture("mems_logger_400Hz_g_iso8601.csv")
+        .display()
+        .to_string();
     let out = analyze(&[&mems, "--units", "m/s2"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);

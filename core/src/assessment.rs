@@ -21,8 +21,8 @@ use crate::iso2631_5;
 use crate::iso2631_5_2018::{self, Constants2018, Regime};
 use crate::measured_channels;
 use crate::options::Limits;
-use crate::recording::{Recording, SampleRate};
 use crate::profile::SubjectSources;
+use crate::recording::{Recording, SampleRate};
 use crate::report::{ExposureSection, InputSection, Report, SubjectSection};
 use crate::spine::{self, SeriesSink, SpineOptions};
 

@@ -354,7 +354,7 @@ pub fn report(
     ];
     if a > EQ2_FITTED_MAX_MS2 {
         assumptions.push(format!(
-            "the peak {a:.3} m/s² is beyond the 0.63–4 m/s² over which Eq. 2 was fitted: the seat route \
+            "the peak {a:.3} m/s^2 is beyond the 0.63–4 m/s^2 over which Eq. 2 was fitted: the seat route \
              extrapolates it linearly"
         ));
     }

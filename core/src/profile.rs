@@ -135,7 +135,11 @@ impl Profile {
         }
         let (e, s) = (&mut out.exposure, &mut out.subject);
         take(&mut s.sex, p.sex, &mut sources.sex);
-        take(&mut s.body_mass_kg, p.body_mass_kg, &mut sources.body_mass_kg);
+        take(
+            &mut s.body_mass_kg,
+            p.body_mass_kg,
+            &mut sources.body_mass_kg,
+        );
         take(&mut s.age_years, p.age_years, &mut sources.age_years);
         take(
             &mut e.age_start_years,

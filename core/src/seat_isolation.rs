@@ -75,7 +75,7 @@ pub enum SeatIsolationError {
     #[error("{channel} sample {index} is not a finite number")]
     NonFinite { channel: &'static str, index: usize },
     #[error(
-        "the floor's weighted acceleration a_w is zero (at most {FLOOR_ZERO_MS2} m/s²): the SEAT value (seat \
+        "the floor's weighted acceleration a_w is zero (at most {FLOOR_ZERO_MS2} m/s^2): the SEAT value (seat \
          over floor) is undefined"
     )]
     FloorZero,

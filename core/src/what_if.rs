@@ -30,7 +30,11 @@ pub struct SeatScenario {
 /// a body naming two is refused by that rule, not as malformed JSON.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(rename_all = "snake_case", deny_unknown_fields, try_from = "ScenarioBody")]
+#[serde(
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    try_from = "ScenarioBody"
+)]
 pub enum Scenario {
     /// `{"seat": {"suspension": {"natural_frequency_hz": 1.5, "damping_ratio": 0.3}}}`: the seat
     /// signal the measured floor would give through this seat (needs `floor_z`).

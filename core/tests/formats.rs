@@ -551,7 +551,10 @@ fn an_override_reads_the_requested_units_and_says_so() {
         assert_eq!(a.len(), b.len());
         for (&x, &y) in a.iter().zip(b) {
             let want = f64::from(x) / G_MS2;
-            assert!((f64::from(y) - want).abs() <= 1e-6 * want.abs().max(1e-3), "{x} {y}");
+            assert!(
+                (f64::from(y) - want).abs() <= 1e-6 * want.abs().max(1e-3),
+                "{x} {y}"
+            );
         }
     }
     let w = &forced.source.warnings;
@@ -560,7 +563,13 @@ fn an_override_reads_the_requested_units_and_says_so() {
             .any(|w| w.code == "units_overridden" && w.message.contains("says g")),
         "{w:?}"
     );
-    assert!(as_file.source.warnings.iter().all(|w| w.code != "units_overridden"));
+    assert!(
+        as_file
+            .source
+            .warnings
+            .iter()
+            .all(|w| w.code != "units_overridden")
+    );
 }
 
 #[test]

@@ -7,13 +7,12 @@ use super::error::{ApiError, Missing, Problem, ResultExt, job_problem, request_p
 use super::json_body::ApiJson;
 use super::query::{ApiQuery, max_points, page_limit};
 use super::{ApiContext, Page};
+use crate::days::day_of;
 use crate::ids::{AssessmentId, RecordingId};
 use crate::jobs::Status;
-use crate::days::day_of;
 use crate::store::assessments::{
     AssessmentDeleted, AssessmentFilter, AssessmentKind, AssessmentRow, Enqueue,
 };
-use chrono::Datelike;
 use crate::store::recordings::Idempotency;
 use crate::timestamp::Timestamp;
 use axum::Json;
@@ -21,6 +20,7 @@ use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use bytes::Bytes;
+use chrono::Datelike;
 use serde::{Deserialize, Serialize};
 use spinedose_core::condition::GravityRemoval;
 use spinedose_core::decimate::{SeriesPoints, decimate};
@@ -305,7 +305,11 @@ async fn with_operator_profile(
     let Some(external_id) = recording.labels.operator_id.as_deref() else {
         return Ok(input);
     };
-    let Some(operator) = ctx.store.operator_by_external_id(tenant, external_id).await? else {
+    let Some(operator) = ctx
+        .store
+        .operator_by_external_id(tenant, external_id)
+        .await?
+    else {
         return Ok(input);
     };
     let year = day_of(recording.labels.measured_at.as_deref()).map(|d| d.year());

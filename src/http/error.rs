@@ -190,8 +190,8 @@ impl ProblemCode {
             NotFound | UnknownRecording | UnknownAssessment | UnknownSeriesSignal | UnknownPlot
             | UnknownOperator | UnknownWebhook | SectionUnavailable => "not-found",
             MethodNotAllowed => "method-not-allowed",
-            BadRequest | InvalidQuery | UnknownParameter | MalformedBody | UploadInterrupted | MalformedRequest
-            | InvalidEncoding => "bad-request",
+            BadRequest | InvalidQuery | UnknownParameter | MalformedBody | UploadInterrupted
+            | MalformedRequest | InvalidEncoding => "bad-request",
             UriTooLong => "uri-too-long",
             HeadersTooLarge => "headers-too-large",
             RequestTimeout => "request-timeout",

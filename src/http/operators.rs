@@ -14,7 +14,6 @@ use crate::ids::OperatorId;
 use crate::record::{
     ProfileMismatch, UndatedRecording, profile_mismatches, undated, undated_warning,
 };
-use spinedose_core::Warning;
 use crate::store::operators::{
     ActivityRow, Created, ExternalId, Operator, OperatorDeleted, OperatorProfile,
 };
@@ -26,6 +25,7 @@ use axum::response::{IntoResponse, Response};
 use chrono::{Datelike, NaiveDate, Utc};
 use serde::{Deserialize, Deserializer, Serialize};
 use spinedose_core::Sex;
+use spinedose_core::Warning;
 use spinedose_core::iso2631_5::risk::Risk;
 use spinedose_core::working_life::WorkingLife;
 use std::collections::HashMap;

@@ -11,7 +11,9 @@ use spinedose_core::options::AssessmentInput;
 use sqlx::FromRow;
 
 /// What an assessment is to the operator's record.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum AssessmentKind {
     /// An assessment of the recording as measured: the newest done one of a recording counts in its
@@ -156,7 +158,9 @@ pub enum Enqueue {
 #[derive(Debug, PartialEq, Eq)]
 pub enum AssessmentDeleted {
     /// Deleted, with these scenarios of it.
-    Yes { scenarios: Vec<AssessmentId> },
+    Yes {
+        scenarios: Vec<AssessmentId>,
+    },
     NotFound,
     /// It (or one of its scenarios) is queued or running, and no erasure was asked.
     Busy,

@@ -160,10 +160,16 @@ async fn units_that_contradict_the_file_are_a_located_422_unless_overridden() {
     let app = spawn_app().await;
     let p = problem(app.upload(MEMS_G, "text/csv", "?units=m/s2").await, 422).await;
     assert_eq!(p["code"], "units_conflict");
-    assert_eq!((p["line"].as_u64(), p["column"].as_u64()), (Some(2), Some(2)));
+    assert_eq!(
+        (p["line"].as_u64(), p["column"].as_u64()),
+        (Some(2), Some(2))
+    );
     assert_eq!(p["field"], "x_g");
     let detail = p["detail"].as_str().unwrap();
-    assert!(detail.contains("m/s^2") && detail.contains("says g"), "{detail}");
+    assert!(
+        detail.contains("m/s^2") && detail.contains("says g"),
+        "{detail}"
+    );
     // Nothing was stored by the refusal.
     let list = app.get_json("/api/v1/recordings").await;
     assert_eq!(list["items"].as_array().unwrap().len(), 0);
@@ -195,17 +201,37 @@ async fn units_that_contradict_the_file_are_a_located_422_unless_overridden() {
 async fn unknown_query_parameters_and_two_scenarios_are_named() {
     let app = spawn_app().await;
     // `from` is a filter of the days, not of the assessment list.
-    let p = problem(app.get("/api/v1/assessments?from=2026-01-01").send().await.unwrap(), 400).await;
+    let p = problem(
+        app.get("/api/v1/assessments?from=2026-01-01")
+            .send()
+            .await
+            .unwrap(),
+        400,
+    )
+    .await;
     assert_eq!(p["code"], "unknown_parameter");
     assert_eq!(p["field"], "from");
     assert!(p["detail"].as_str().unwrap().contains("cursor"), "{p}");
     // A route that takes none says so; a documented one still works.
-    let p = problem(app.get("/api/v1/recordings/x?verbose=1").send().await.unwrap(), 400).await;
+    let p = problem(
+        app.get("/api/v1/recordings/x?verbose=1")
+            .send()
+            .await
+            .unwrap(),
+        400,
+    )
+    .await;
     assert_eq!(p["field"], "verbose");
-    let r = app.get("/api/v1/assessments?limit=5&kind=scenario").send().await.unwrap();
+    let r = app
+        .get("/api/v1/assessments?limit=5&kind=scenario")
+        .send()
+        .await
+        .unwrap();
     assert_eq!(r.status(), 200);
     // A what-if naming two scenarios is refused by its rule, not as malformed JSON.
-    let rec = app.upload_ok(json_recording(4000, 400.0), "application/json", "").await;
+    let rec = app
+        .upload_ok(json_recording(4000, 400.0), "application/json", "")
+        .await;
     let a: serde_json::Value = app
         .assess(serde_json::json!({"recording_id": rec}))
         .await

@@ -428,7 +428,11 @@ async fn a_hygienists_week() {
         "the scenario's figures differ from its baseline's, so a leak would show"
     );
     let scenarios = app.get_json("/api/v1/assessments?kind=scenario").await;
-    assert_eq!(ids(&scenarios), [scenario_id.clone()], "{scenarios}");
+    assert_eq!(
+        ids(&scenarios),
+        std::slice::from_ref(&scenario_id),
+        "{scenarios}"
+    );
     let measured = app.get_json("/api/v1/assessments?kind=measured").await;
     let measured_ids = ids(&measured);
     assert!(measured_ids.contains(&base), "{measured}");

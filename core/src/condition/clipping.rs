@@ -27,7 +27,7 @@ fn axis_clipping(axis: Axis, samples: &[f32], period_s: f64) -> Option<Warning> 
         return (samples.len() >= MIN_RUN).then(|| {
             Warning::new(
                 "constant_axis",
-                format!("axis {axis} is constant at {max} m/s² (a disconnected or stuck sensor?)"),
+                format!("axis {axis} is constant at {max} m/s^2 (a disconnected or stuck sensor?)"),
             )
         });
     }
@@ -58,7 +58,7 @@ fn axis_clipping(axis: Axis, samples: &[f32], period_s: f64) -> Option<Warning> 
         .into_iter()
         .zip(runs)
         .filter(|&(_, n)| n > 0)
-        .map(|((extreme, name), n)| format!("{n} run(s) at the {name} {extreme} m/s²"))
+        .map(|((extreme, name), n)| format!("{n} run(s) at the {name} {extreme} m/s^2"))
         .collect();
     (!parts.is_empty()).then(|| {
         Warning::new(

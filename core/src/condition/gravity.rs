@@ -79,7 +79,7 @@ pub fn condition(recording: Recording, removal: GravityRemoval) -> Conditioned {
         warnings.push(Warning::new(
             "gravity_offset_detected",
             format!(
-                "axis {axis} has a mean of {:+.3} m/s², within 15 % of 1 g: a DC-coupled sensor; \
+                "axis {axis} has a mean of {:+.3} m/s^2, within 15 % of 1 g: a DC-coupled sensor; \
                  the offset was {what}",
                 mean.get(axis)
             ),

@@ -216,7 +216,7 @@ fn scale_in_place(v: &mut [f32], scale: f64, name: &str) -> Result<(), IngestErr
         if !scaled.is_finite() {
             return Err(IngestError::new(
                 IngestErrorKind::NonFinite,
-                "beyond the f32 range once converted to m/s²",
+                "beyond the f32 range once converted to m/s^2",
             )
             .with_field(format!("{name}[{j}]")));
         }

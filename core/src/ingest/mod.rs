@@ -226,14 +226,7 @@ pub fn decode<R: Read>(mut reader: R, options: &IngestOptions) -> Result<Decoded
             let columns = raw::read_raw(reader, options)?;
             // Raw samples carry no units of their own: nothing to contradict.
             let units = units::choose(options.units, None, false)?;
-            assemble(
-                columns,
-                units,
-                None,
-                None,
-                Format::RawF32Le,
-                options,
-            )
+            assemble(columns, units, None, None, Format::RawF32Le, options)
         }
         Format::Wav => {
             let wav = wav::read_wav(reader, options)?;
@@ -297,7 +290,7 @@ fn assemble(
     if assumed {
         warnings.push(Warning::new(
             "units_assumed",
-            "nothing in the file or the request names the units: m/s² assumed",
+            "nothing in the file or the request names the units: m/s^2 assumed",
         ));
     }
     let declared = options.sample_rate;

@@ -140,10 +140,7 @@ pub(crate) fn choose(
     };
     match (requested, file) {
         (Some(r), Some(f)) if r != f.units => {
-            let said = format!(
-                "the request says {r} but {} says {}",
-                f.place, f.units
-            );
+            let said = format!("the request says {r} but {} says {}", f.place, f.units);
             if !override_file {
                 let mut e = IngestError::new(
                     IngestErrorKind::UnitsConflict,

@@ -303,7 +303,7 @@ fn scales(
     if list.is_empty() {
         return match fmt.encoding {
             Encoding::Int { .. } => Err(scale_error(
-                "integer PCM samples carry no unit: give scale_ms2_per_unit (m/s² per count, one \
+                "integer PCM samples carry no unit: give scale_ms2_per_unit (m/s^2 per count, one \
                  value or one per channel; --scale-ms2-per-unit in the CLI)",
             )),
             Encoding::F32 | Encoding::F64 => {
@@ -314,7 +314,7 @@ fn scales(
     }
     if options.units.is_some_and(|u| u != Units::Ms2) {
         return Err(scale_error(
-            "scale_ms2_per_unit already converts to m/s²: give it or units, not both",
+            "scale_ms2_per_unit already converts to m/s^2: give it or units, not both",
         ));
     }
     if let Some(bad) = list.iter().find(|s| !s.is_finite() || **s == 0.0) {

@@ -94,7 +94,7 @@ pub fn evaluate(
             warnings.push(Warning::new(
                 "iso2631_1_offset_present",
                 format!(
-                    "axis {axis} has a mean of {mean:.3} m/s²: the signal was not mean-removed, so the weighting \
+                    "axis {axis} has a mean of {mean:.3} m/s^2: the signal was not mean-removed, so the weighting \
                      starts on a step and crest factor and MTVV are inflated"
                 ),
             ));

@@ -97,7 +97,7 @@ impl ExposureCondition {
             Err(Iso2631_5Error::InvalidCondition { field, value, rule })
         };
         if !(dose_ms2.is_finite() && dose_ms2 >= 0.0) {
-            return bad("dose_ms2", dose_ms2, "a finite dose ≥ 0 m/s²");
+            return bad("dose_ms2", dose_ms2, "a finite dose ≥ 0 m/s^2");
         }
         if !(daily_exposure_s.is_finite() && daily_exposure_s >= 0.0) {
             return bad("daily_exposure_s", daily_exposure_s, "a finite time ≥ 0 s");

@@ -45,7 +45,7 @@ impl ExposureCondition {
         let bad =
             |field, value, rule| Err(Iso2631_5_2018Error::InvalidInput { field, value, rule });
         if !(d_z_ms2.is_finite() && d_z_ms2 >= 0.0) {
-            return bad("d_z_ms2", d_z_ms2, "a finite dose ≥ 0 m/s²");
+            return bad("d_z_ms2", d_z_ms2, "a finite dose ≥ 0 m/s^2");
         }
         if !(daily_exposure_s.is_finite() && daily_exposure_s >= 0.0) {
             return bad("daily_exposure_s", daily_exposure_s, "a finite time ≥ 0 s");

@@ -10,7 +10,7 @@ software and spinedose does not reproduce; clause 5 and Annex C were applied as 
 
 /// The rule, stated in the report's `conventions.regime_rule`.
 pub const REGIME_RULE: &str = "severe when the seat loses contact (the spine model's contact-lost flag) or \
-any |a_z| sample of the conditioned seat z signal exceeds severe_seat_peak_ms2 (1 g = 9.80665 m/s²); \
+any |a_z| sample of the conditioned seat z signal exceeds severe_seat_peak_ms2 (1 g = 9.80665 m/s^2); \
 otherwise less severe";
 
 /// ISO 2631-5:2018 clause 4 regime. Serialises as `"severe"` / `"less_severe"`.

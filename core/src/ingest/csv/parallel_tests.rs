@@ -32,10 +32,9 @@ fn blocks_of(block: usize) -> Tuning {
 /// Decodes `reader` as `decode` does a CSV file; also returns the first line of every block merged.
 fn decode_tuned(reader: impl Read, options: &IngestOptions, tuning: Tuning) -> (Outcome, Vec<u64>) {
     MERGED.with(|m| m.borrow_mut().clear());
-    let got =
-        read_csv_tuned(reader, options, tuning).and_then(|(columns, units, time)| {
-            assemble(columns, units, time, None, Format::Csv, options)
-        });
+    let got = read_csv_tuned(reader, options, tuning).and_then(|(columns, units, time)| {
+        assemble(columns, units, time, None, Format::Csv, options)
+    });
     (got, MERGED.with(|m| m.take()))
 }
 
