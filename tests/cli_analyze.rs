@@ -428,3 +428,317 @@ fn units_that_contradict_the_file_exit_2_naming_where_unless_overridden() {
     let ratio = a_w(&as_file) / a_w(&forced);
     assert!((ratio - 9.80665).abs() < 1e-4, "{ratio}");
 }
+
+/// The README and `docs/*.md` hold up: every relative Markdown link `](path)` or `](path#anchor)` names a
+/// file that exists beside the document (and, into a Markdown file, a heading it has, by GitHub's anchor
+/// rule), and every `--flag` written in code (a fenced block or a backtick span) after `spinedose <command>`
+/// is one that command's `--help` lists. Web links, `mailto:` and links within the same page are not checked;
+/// other programs' flags (curl, cargo, wrk, …) are not read, as a command starts at the word `spinedose`. In a
+/// fenced block a command runs on over lines ending in `\` and over lines indented deeper than its first one;
+/// it ends at `;`, `&&`, `||`, a `#` comment or a pipe into another program.
+#[test]
+fn every_relative_link_and_documented_flag_exists() {
+    use std::collections::{BTreeSet, HashMap};
+
+    /// A command word or a flag's name: `[a-z][a-z0-9-]*`.
+    fn is_word(s: &str) -> bool {
+        s.starts_with(|c: char| c.is_ascii_lowercase())
+            && s.chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+    }
+
+    /// Every `--flag` in a piece of text, where `--` does not continue a word.
+    fn flags_in(text: &str) -> Vec<String> {
+        let mut found = Vec::new();
+        for (i, _) in text.match_indices("--") {
+            if text[..i]
+                .chars()
+                .next_back()
+                .is_some_and(|c| c.is_alphanumeric() || c == '-')
+            {
+                continue;
+            }
+            let name: String = text[i + 2..]
+                .chars()
+                .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '-')
+                .collect();
+            if is_word(&name) {
+                found.push(format!("--{name}"));
+            }
+        }
+        found
+    }
+
+    /// The fenced blocks, the backtick spans (each paragraph's, joined into one line) and the text outside
+    /// the fenced blocks.
+    fn split_markdown(text: &str) -> (Vec<String>, Vec<String>, String) {
+        fn spans(paragraph: &str, out: &mut Vec<String>) {
+            let parts: Vec<&str> = paragraph.split('`').collect();
+            for (i, part) in parts.iter().enumerate() {
+                if i % 2 == 1 && i + 1 < parts.len() {
+                    out.push(part.replace('\n', " "));
+                }
+            }
+        }
+        let (mut blocks, mut inline, mut prose) = (Vec::new(), Vec::new(), String::new());
+        let mut block: Option<String> = None;
+        let mut paragraph = String::new();
+        for line in text.lines() {
+            if line.trim_start().starts_with("```") {
+                match block.take() {
+                    Some(b) => blocks.push(b),
+                    None => {
+                        spans(&paragraph, &mut inline);
+                        paragraph.clear();
+                        block = Some(String::new());
+                    }
+                }
+                continue;
+            }
+            if let Some(b) = block.as_mut() {
+                b.push_str(line);
+                b.push('\n');
+                continue;
+            }
+            prose.push_str(line);
+            prose.push('\n');
+            if line.trim().is_empty() {
+                spans(&paragraph, &mut inline);
+                paragraph.clear();
+            } else {
+                paragraph.push_str(line);
+                paragraph.push('\n');
+            }
+        }
+        spans(&paragraph, &mut inline);
+        (blocks, inline, prose)
+    }
+
+    /// A fenced block's commands as single lines: continued over `\` and over deeper-indented lines.
+    fn block_commands(block: &str) -> Vec<String> {
+        let indent = |l: &str| l.len() - l.trim_start().len();
+        let lines: Vec<&str> = block.lines().collect();
+        let mut commands = Vec::new();
+        let mut i = 0;
+        while i < lines.len() {
+            let first = i;
+            let mut command = lines[i].trim_end().to_string();
+            while i + 1 < lines.len()
+                && (lines[i].trim_end().ends_with('\\')
+                    || (!lines[i + 1].trim().is_empty()
+                        && indent(lines[i + 1]) > indent(lines[first])))
+            {
+                i += 1;
+                command = format!("{} {}", command.trim_end_matches('\\'), lines[i].trim());
+            }
+            commands.push(command);
+            i += 1;
+        }
+        commands
+    }
+
+    /// GitHub's anchors of a Markdown file's headings: lower case, spaces to `-`, other punctuation dropped,
+    /// `-1`, `-2`, … after repeats.
+    fn anchors(text: &str) -> BTreeSet<String> {
+        let (_, _, prose) = split_markdown(text);
+        let mut seen: HashMap<String, usize> = HashMap::new();
+        let mut out = BTreeSet::new();
+        for line in prose.lines() {
+            let hashes = line.chars().take_while(|&c| c == '#').count();
+            if hashes == 0 || hashes > 6 || !line[hashes..].starts_with(' ') {
+                continue;
+            }
+            let slug: String = line[hashes..]
+                .trim()
+                .trim_end_matches('#')
+                .trim()
+                .to_lowercase()
+                .chars()
+                .filter_map(|c| match c {
+                    ' ' => Some('-'),
+                    c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+                    _ => None,
+                })
+                .collect();
+            let n = seen.entry(slug.clone()).or_insert(0);
+            out.insert(if *n == 0 {
+                slug.clone()
+            } else {
+                format!("{slug}-{n}")
+            });
+            *n += 1;
+        }
+        out
+    }
+
+    /// A command's help: its option lines' flags and its subcommands, or `None` when it is no command.
+    type Help = Option<(BTreeSet<String>, BTreeSet<String>)>;
+    fn help(path: &[String]) -> Help {
+        let out = Command::new(env!("CARGO_BIN_EXE_spinedose"))
+            .args(path)
+            .arg("--help")
+            .output()
+            .expect("the spinedose binary runs");
+        if !out.status.success() {
+            return None;
+        }
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let mut flags = BTreeSet::new();
+        let mut commands = BTreeSet::new();
+        let mut in_commands = false;
+        for line in text.lines() {
+            // A section starts at a line that is not indented (`Commands:`, `Options:`).
+            if !line.starts_with(' ') {
+                in_commands = line.starts_with("Commands:");
+            } else if in_commands && !line.starts_with("   ") {
+                commands.extend(line.split_whitespace().next().map(str::to_string));
+            }
+            // Option lines: `  -h, --help`, `      --units <m/s2|g|mg>`.
+            let option = line.trim_start();
+            let option = match option.as_bytes() {
+                [b'-', c, b',', b' ', ..] if *c != b'-' => &option[4..],
+                _ => option,
+            };
+            if option.starts_with("--") {
+                flags.extend(flags_in(option).into_iter().take(1));
+            }
+        }
+        Some((flags, commands))
+    }
+
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = vec![root.join("README.md")];
+    let mut docs: Vec<PathBuf> = std::fs::read_dir(root.join("docs"))
+        .expect("docs/ exists")
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    docs.sort();
+    assert!(!docs.is_empty(), "no docs/*.md");
+    files.extend(docs);
+
+    let mut helps: HashMap<Vec<String>, Help> = HashMap::new();
+    let mut help_of = |path: &[String]| -> Help {
+        helps
+            .entry(path.to_vec())
+            .or_insert_with(|| help(path))
+            .clone()
+    };
+    let no_command: &[String] = &[];
+    let top = help_of(no_command).expect("spinedose --help").1;
+    assert!(top.contains("analyze") && top.contains("serve"), "{top:?}");
+
+    let is_spinedose = |word: &str| word == "spinedose" || word.ends_with("/spinedose");
+    let mut problems = Vec::new();
+    let (mut links, mut commands) = (0, 0);
+    for file in &files {
+        let name = file.strip_prefix(root).unwrap().display().to_string();
+        let text = std::fs::read_to_string(file).unwrap();
+        let (blocks, inline, prose) = split_markdown(&text);
+
+        // (a) Relative links.
+        for (i, _) in prose.match_indices("](") {
+            let rest = &prose[i + 2..];
+            let target = rest[..rest.find(')').unwrap_or(rest.len())]
+                .split_whitespace()
+                .next()
+                .unwrap_or("");
+            if target.is_empty()
+                || target.starts_with('#')
+                || ["http://", "https://", "mailto:"]
+                    .iter()
+                    .any(|p| target.starts_with(p))
+            {
+                continue;
+            }
+            links += 1;
+            let (path, anchor) = match target.split_once('#') {
+                Some((path, anchor)) => (path, Some(anchor)),
+                None => (target, None),
+            };
+            let resolved = file.parent().unwrap().join(path);
+            if !resolved.exists() {
+                problems.push(format!("{name}: link ({target}): {path} does not exist"));
+                continue;
+            }
+            if let (Some(anchor), true) = (anchor, path.ends_with(".md")) {
+                let there = anchors(&std::fs::read_to_string(&resolved).unwrap());
+                if !there.contains(anchor) {
+                    problems.push(format!(
+                        "{name}: link ({target}): no heading #{anchor} in {path} (it has {there:?})"
+                    ));
+                }
+            }
+        }
+
+        // (b) Flags after `spinedose <command>`.
+        let lines = blocks
+            .iter()
+            .map(String::as_str)
+            .flat_map(block_commands)
+            .chain(inline);
+        for line in lines {
+            let tokens: Vec<&str> = line.split_whitespace().collect();
+            let mut t = 0;
+            while t < tokens.len() {
+                let word = tokens[t];
+                t += 1;
+                if !is_spinedose(word) {
+                    continue;
+                }
+                // The command path: `analyze`, `keys create`, `store copy`, `tenants set-limits`.
+                let mut path: Vec<String> = Vec::new();
+                match tokens.get(t) {
+                    Some(sub) if is_word(sub) => {
+                        if !top.contains(*sub) {
+                            problems
+                                .push(format!("{name}: `{line}`: no command `spinedose {sub}`"));
+                            continue;
+                        }
+                        path.push(sub.to_string());
+                        t += 1;
+                    }
+                    _ => continue,
+                }
+                let (mut known, subcommands) = help_of(&path).expect("a listed command has help");
+                if let Some(subsub) = tokens.get(t).filter(|s| subcommands.contains(**s)) {
+                    path.push(subsub.to_string());
+                    t += 1;
+                    known.extend(help_of(&path).expect("a listed subcommand has help").0);
+                }
+                commands += 1;
+                // Its words up to the end of the command.
+                while t < tokens.len() {
+                    let token = tokens[t];
+                    let pipe_to_program = token == "|"
+                        && tokens.get(t + 1).is_some_and(|next| !next.starts_with('-'));
+                    if pipe_to_program
+                        || [";", "&&", "||"].contains(&token)
+                        || token.starts_with('#')
+                        || is_spinedose(token)
+                    {
+                        break;
+                    }
+                    for flag in flags_in(token) {
+                        if !known.contains(&flag) {
+                            problems.push(format!(
+                                "{name}: `{line}`: `spinedose {}` has no {flag} (--help lists {known:?})",
+                                path.join(" ")
+                            ));
+                        }
+                    }
+                    let ends = token.ends_with(';');
+                    t += 1;
+                    if ends {
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        links > 0 && commands > 0,
+        "{links} links, {commands} commands"
+    );
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}

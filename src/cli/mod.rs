@@ -48,7 +48,7 @@ pub enum Command {
         command: StoreCommand,
     },
     /// Write a consistent copy of the embedded SQLite database to a new file, while the server runs
-    /// (`VACUUM INTO`). The samples are not in it: copy the blob directory after it (see README, Backups).
+    /// (`VACUUM INTO`). The samples are not in it: copy the blob directory after it (see docs/operations.md, Backups).
     Backup {
         /// The store, as for `serve`.
         #[command(flatten)]
@@ -79,7 +79,7 @@ pub enum Command {
         #[command(subcommand)]
         command: KeysCommand,
     },
-    /// Per-tenant limits: request rate, queued assessments, stored bytes (README, Tenant limits).
+    /// Per-tenant limits: request rate, queued assessments, stored bytes (docs/integrator-guide.md, Tenant limits).
     Tenants {
         /// The store, as for `serve`.
         #[command(flatten)]

@@ -1,4 +1,4 @@
-//! Webhooks as a resource (`/api/v1/webhooks`, README "Webhooks"): create (the signing secret is in that
+//! Webhooks as a resource (`/api/v1/webhooks`, docs/integrator-guide.md "Webhooks"): create (the signing secret is in that
 //! answer only), list, get, delete, and each webhook's delivery log. A target is checked against
 //! server-side request forgery when it is created ([`crate::webhooks::target`]) and again on every delivery.
 

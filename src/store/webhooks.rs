@@ -1,4 +1,4 @@
-//! Webhooks as rows (README "Webhooks"): a tenant's subscriptions, the outbox of their deliveries and the
+//! Webhooks as rows (docs/integrator-guide.md "Webhooks"): a tenant's subscriptions, the outbox of their deliveries and the
 //! operator-day bookkeeping, shared by both backends.
 //!
 //! The outbox is written in the transaction that makes an event happen: [`SqliteDb::outbox_assessment`]

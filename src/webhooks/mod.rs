@@ -1,4 +1,4 @@
-//! Webhooks (README "Webhooks"): a tenant subscribes a URL to event types; every event is written to a
+//! Webhooks (docs/integrator-guide.md "Webhooks"): a tenant subscribes a URL to event types; every event is written to a
 //! durable outbox in the database in the transaction that makes it happen (one row per event and subscribed
 //! webhook), and a delivery loop on every node POSTs each row, signed per the Standard Webhooks
 //! specification, until the receiver answers 2xx or a day has passed.
