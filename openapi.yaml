@@ -144,12 +144,15 @@ paths:
       parameters:
       - name: Idempotency-Key
         in: header
-        description: Makes a retried submission return the first assessment (1–255 visible ASCII characters)
+        description: Makes a retried submission return the first assessment (1–255 visible ASCII characters; anything else is a 400)
         required: false
         schema:
           type:
           - string
           - 'null'
+          maxLength: 255
+          minLength: 1
+          pattern: ^[!-~]+$
       requestBody:
         content:
           application/json:
@@ -659,12 +662,15 @@ paths:
           type: string
       - name: Idempotency-Key
         in: header
-        description: Makes a retried submission return the first assessment (1–255 visible ASCII characters)
+        description: Makes a retried submission return the first assessment (1–255 visible ASCII characters; anything else is a 400)
         required: false
         schema:
           type:
           - string
           - 'null'
+          maxLength: 255
+          minLength: 1
+          pattern: ^[!-~]+$
       requestBody:
         content:
           application/json:
@@ -838,6 +844,8 @@ paths:
         required: false
         schema:
           type: string
+          maxLength: 64
+          pattern: ^[0-9a-f-]*$
       - name: limit
         in: query
         description: Page size, 1..=500 (default 50).
@@ -1813,12 +1821,15 @@ paths:
           pattern: ^[^\u0000-\u001F\u007F-\u009F]*$
       - name: Idempotency-Key
         in: header
-        description: Makes a retried upload return the first result
+        description: Makes a retried upload return the first result (1–255 visible ASCII characters; anything else is a 400)
         required: false
         schema:
           type:
           - string
           - 'null'
+          maxLength: 255
+          minLength: 1
+          pattern: ^[!-~]+$
       - name: Content-Encoding
         in: header
         description: '`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415'
@@ -2443,6 +2454,8 @@ paths:
         required: false
         schema:
           type: string
+          maxLength: 64
+          pattern: ^[0-9a-f-]*$
       - name: limit
         in: query
         description: Page size, 1..=500 (default 50).
@@ -2721,6 +2734,8 @@ paths:
         required: false
         schema:
           type: string
+          maxLength: 64
+          pattern: ^[0-9a-f-]*$
       - name: limit
         in: query
         description: Page size, 1..=500 (default 50).
@@ -4430,6 +4445,7 @@ components:
           minItems: 1
         url:
           type: string
+          format: uri
           description: |-
             Where deliveries are POSTed: an absolute `https` URL (`http` is accepted, for a receiver inside a
             network the tenant trusts: the events then travel unencrypted), at most 2048 characters, without
@@ -5846,9 +5862,15 @@ components:
         damping_ratio:
           type: number
           format: double
+          description: ζ = c / (2 √(k m)), 0.01 to 2 ([`DAMPING_RATIO_RANGE`]).
+          maximum: 2
+          minimum: 0.01
         natural_frequency_hz:
           type: number
           format: double
+          description: f_n, Hz, 0.5 to 20 ([`NATURAL_FREQUENCY_RANGE_HZ`]).
+          maximum: 20
+          minimum: 0.5
     TimeKind:
       type: string
       description: How a file's time column is written.

@@ -208,3 +208,67 @@ export async function fetchOperatorPlot(id, name, signal) {
   const path = `${BASE}/operators/${encodeURIComponent(id)}/plots/${encodeURIComponent(name)}.svg`;
   return (await request("GET", path, { accept: "image/svg+xml", signal })).text();
 }
+
+/** `POST /api/v1/operators` with `{ external_id, …profile }` → the operator (201); 409 when the id is taken. */
+export async function createOperator(body) {
+  return (await request("POST", `${BASE}/operators`, { json: body })).json();
+}
+
+/** `PATCH /api/v1/operators/{id}` (JSON merge patch: `null` clears a field) → the operator. */
+export async function patchOperator(id, changes) {
+  return (await request("PATCH", `${BASE}/operators/${encodeURIComponent(id)}`, { json: changes })).json();
+}
+
+/**
+ * `DELETE /api/v1/operators/{id}`: plain (409 while recordings carry its id), `cascade` (with its recordings
+ * and their assessments) or `erase` (everything stored of it, audited as an erasure).
+ */
+export async function deleteOperator(id, { cascade = false, erase = false } = {}) {
+  const query = erase ? "?erase=true" : cascade ? "?cascade=true" : "";
+  await request("DELETE", `${BASE}/operators/${encodeURIComponent(id)}${query}`);
+}
+
+/** Any API document as a Blob (the key goes in the header, which a plain link cannot send). */
+export async function fetchBlob(path, accept) {
+  return (await request("GET", `${BASE}${path}`, { accept })).blob();
+}
+
+/** `GET /api/v1/assessments/{id}/report.pdf` as a Blob. */
+export const assessmentPdf = (id) => fetchBlob(`/assessments/${encodeURIComponent(id)}/report.pdf`, "application/pdf");
+
+/** `GET /api/v1/operators/{id}/report.pdf?from&to` as a Blob (an empty bound is left open). */
+export function operatorPdf(id, { from, to } = {}) {
+  const query = new URLSearchParams();
+  if (from) query.set("from", from);
+  if (to) query.set("to", to);
+  const search = query.toString();
+  return fetchBlob(`/operators/${encodeURIComponent(id)}/report.pdf${search ? `?${search}` : ""}`, "application/pdf");
+}
+
+/** `GET /api/v1/recordings?operator_id=&vehicle_id=&limit=&cursor=` → `{ items, next_cursor }`, newest first. */
+export async function listRecordings({ operatorId, vehicleId, limit = 20, cursor } = {}) {
+  const query = new URLSearchParams({ limit: String(limit) });
+  if (operatorId) query.set("operator_id", operatorId);
+  if (vehicleId) query.set("vehicle_id", vehicleId);
+  if (cursor) query.set("cursor", cursor);
+  return (await request("GET", `${BASE}/recordings?${query}`)).json();
+}
+
+/** `GET /api/v1/assessments?recording_id=` → every assessment of a recording (measured and scenarios), newest first. */
+export async function recordingAssessments(recordingId) {
+  const items = [];
+  let cursor;
+  do {
+    const query = new URLSearchParams({ recording_id: recordingId, limit: "100" });
+    if (cursor) query.set("cursor", cursor);
+    const page = await (await request("GET", `${BASE}/assessments?${query}`)).json();
+    items.push(...page.items);
+    cursor = page.next_cursor ?? null;
+  } while (cursor);
+  return items;
+}
+
+/** `DELETE /api/v1/recordings/{id}` (`cascade`: with its assessments); 409 `recording_in_use` without it. */
+export async function deleteRecording(id, { cascade = false } = {}) {
+  await request("DELETE", `${BASE}/recordings/${encodeURIComponent(id)}${cascade ? "?cascade=true" : ""}`);
+}

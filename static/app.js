@@ -8,10 +8,11 @@ import { setupFleet } from "./fleet.js";
 import { setupList } from "./list.js";
 import { loadOperatorChoices, setupNewAssessment } from "./new-assessment.js";
 import { leaveOperator, showOperator } from "./operator.js";
+import { leaveRecording, setupRecordings, showRecording } from "./recordings.js";
 import { leaveResult, showResult } from "./result.js";
 import { setupSignIn, signInMessage } from "./signin.js";
 
-const VIEWS = ["signin", "new", "list", "result", "fleet", "operator"];
+const VIEWS = ["signin", "new", "list", "result", "fleet", "operator", "recordings", "recording"];
 
 function showView(name) {
   for (const view of VIEWS) $(`#view-${view}`).hidden = view !== name;
@@ -35,15 +36,49 @@ function openAssessment(id) {
 }
 
 const list = setupList({ onUnauthorized: unauthorized });
-const fleet = setupFleet({ onUnauthorized: unauthorized });
+const recordings = setupRecordings({ onUnauthorized: unauthorized });
+const fleet = setupFleet({
+  onUnauthorized: unauthorized,
+  onCreated: (operator) => {
+    location.hash = `#/operators/${encodeURIComponent(operator.id)}`;
+  },
+});
 
 function route() {
   const path = location.hash.replace(/^#/, "") || "/";
   if (!apiKey.get()) {
     leaveResult();
     leaveOperator();
+    leaveRecording();
     showView("signin");
     document.title = "Sign in — spinedose";
+    return;
+  }
+  const recording = path.match(/^\/recordings\/([^/]+)$/);
+  if (recording) {
+    leaveResult();
+    leaveOperator();
+    showView("recording");
+    document.title = "Recording — spinedose";
+    showRecording(decodeURIComponent(recording[1]), {
+      onUnauthorized: unauthorized,
+      onAssessment: openAssessment,
+      onDeleted: (rec) => {
+        recordings.notice(`The recording ${rec.file_name ? `“${rec.file_name}” ` : ""}was deleted.`);
+        location.hash = "#/recordings";
+      },
+    });
+    return;
+  }
+  leaveRecording();
+  const recordingsPath = path.match(/^\/recordings(?:\?(.*))?$/);
+  if (recordingsPath) {
+    leaveResult();
+    leaveOperator();
+    showView("recordings");
+    document.title = "Recordings — spinedose";
+    const query = new URLSearchParams(recordingsPath[1] || "");
+    recordings.show({ operator_id: query.get("operator_id") || "", vehicle_id: query.get("vehicle_id") || "" });
     return;
   }
   const result = path.match(/^\/assessments\/([^/]+)$/);
@@ -65,7 +100,14 @@ function route() {
   if (operator) {
     showView("operator");
     document.title = "Operator — spinedose";
-    showOperator(decodeURIComponent(operator[1]), { onUnauthorized: unauthorized, onAssessment: openAssessment });
+    showOperator(decodeURIComponent(operator[1]), {
+      onUnauthorized: unauthorized,
+      onAssessment: openAssessment,
+      onDeleted: (mode, name) => {
+        fleet.notice(mode === "erase" ? `${name} was erased, with everything stored of it.` : mode === "cascade" ? `${name} was deleted, with its recordings and their assessments.` : `${name} was deleted.`);
+        location.hash = "#/operators";
+      },
+    });
     return;
   }
   leaveOperator();
@@ -83,6 +125,7 @@ function route() {
   }
   showView("new");
   document.title = "New assessment — spinedose";
+  newAssessment?.enter();
   loadOperatorChoices();
 }
 
@@ -91,7 +134,7 @@ setupSignIn(() => {
   route();
 });
 setupWhatIf({ onQueued: openAssessment, onUnauthorized: unauthorized });
-setupNewAssessment({ onDone: openAssessment, onUnauthorized: unauthorized });
+const newAssessment = setupNewAssessment({ onDone: openAssessment, onUnauthorized: unauthorized });
 $("#sign-out").addEventListener("click", () => {
   apiKey.clear();
   signInMessage("");

@@ -120,13 +120,32 @@ export function setupWhatIf({ onQueued, onUnauthorized }) {
 }
 
 /** Fills the floor/head parts of the result page for a done assessment. */
-export function renderChannelParts(assessment, report) {
+export function renderChannelParts(assessment, report, recording = null) {
   current = assessment.id;
   renderComparison(report, assessment);
   renderChannels(report);
   // A what-if varies the measured assessment, not another what-if.
   $("#what-if").hidden = assessment.kind === "scenario" || Boolean(assessment.baseline_assessment_id);
-  $("#what-if-floor-hint").textContent = report.seat_isolation
-    ? "The seat scenario runs the measured floor signal through the suspension you give."
-    : "The seat scenario needs a floor_z channel, which this recording does not have; the other two apply.";
+  // The seat scenario drives a suspension with the floor under the seat: without a floor_z channel it
+  // cannot run, so it is disabled (with the reason) and a scenario that can run is chosen instead.
+  const channels = Array.isArray(recording?.channels) ? recording.channels : null;
+  const hasFloor = channels ? channels.includes("floor_z") : Boolean(report.seat_isolation);
+  const seat = $("#wi-seat");
+  // Each result page starts from the form's defaults (the seat scenario where it can run).
+  $("#what-if-form").reset();
+  showProblem($("#what-if-problem"), null);
+  seat.disabled = !hasFloor;
+  for (const id of ["#wi-hz", "#wi-zeta"]) $(id).disabled = !hasFloor;
+  if (!hasFloor && seat.checked) $("#wi-duration").checked = true;
+  $("#what-if-form").dataset.seatScenario = hasFloor ? "available" : "unavailable";
+  $("#what-if-floor-hint").textContent = hasFloor
+    ? "Runs the measured floor signal through the suspension you give."
+    : `Not available: it needs a floor_z channel under the seat, and this recording has ${channels ? `only ${channels.join(", ")}` : "none"}. The other two scenarios apply.`;
+}
+
+/** What a scenario's page says at the top: "Scenario of assessment 1a2b3c4d…: <what it changed>". */
+export function scenarioTitle(assessment, report) {
+  const baseline = assessment.baseline_assessment_id;
+  const what = report?.comparison?.scenario;
+  return `Scenario of ${baseline ? `assessment ${baseline.slice(0, 8)}` : "a measured assessment"}${what ? `: ${what}` : ""}`;
 }

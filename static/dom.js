@@ -39,3 +39,13 @@ export const sleep = (ms, signal) =>
       reject(new DOMException("Aborted", "AbortError"));
     }, { once: true });
   });
+
+/** Saves `blob` under `fileName` through a temporary <a download> (the object URL is released after). */
+export function saveBlob(blob, fileName) {
+  const url = URL.createObjectURL(blob);
+  const a = h("a", { href: url, download: fileName, hidden: true });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 60_000);
+}

@@ -134,7 +134,7 @@ const PROBLEM_CODES = {
   invalid_body: { title: "Some values were not accepted" },
   invalid_input: { title: "A value is out of range", hint: "Correct the marked field and try again." },
   payload_too_large: { title: "The file is too large for the server", hint: "Split the recording, or ask the administrator to raise the upload limit." },
-  unsupported_media_type: { title: "This kind of file is not supported", hint: "Upload CSV, JSON or raw f32 binary." },
+  unsupported_media_type: { title: "This kind of file is not supported", hint: "Upload CSV, JSON, WAV or raw f32 binary." },
   unsupported_encoding: { title: "This compression is not supported", hint: "Send the file as it is, or compressed with gzip or zstd." },
   invalid_encoding: { title: "The compressed file is damaged", hint: "It did not decompress: compress it again, or send it uncompressed." },
   idempotency_key_reused: { title: "This upload clashes with an earlier one" },
@@ -148,6 +148,11 @@ const PROBLEM_CODES = {
   assessment_not_done: { title: "The assessment is not finished yet", hint: "Wait until it is done." },
   assessment_busy: { title: "The assessment is still being computed", hint: "It, or a what-if scenario of it, is queued or running: wait until that is done or has failed, then delete it." },
   unknown_parameter: { title: "The request had an option the server does not know" },
+  operator_exists: { title: "An operator with this ID exists already", hint: "Operator IDs are unique: open that operator from the list, or choose another ID." },
+  operator_has_recordings: { title: "Recordings carry this operator's ID", hint: "Choose to delete its recordings and their assessments too, or relabel the recordings first." },
+  invalid_operator: { title: "A profile value is out of range", hint: "Correct the marked field and try again." },
+  scenario_needs_floor: { title: "This scenario needs the floor under the seat", hint: "The recording has no floor_z channel: choose a duration or body-mass scenario." },
+  invalid_scenario: { title: "The scenario does not apply to this assessment" },
   units_conflict: { title: "The units contradict the file", hint: "Choose the units the file names (or “Detect from the file”)." },
   // A recording that does not decode
   upload_interrupted: { title: "The upload was interrupted", hint: "The connection dropped before the whole file arrived: try again." },
@@ -168,7 +173,10 @@ const PROBLEM_CODES = {
   invalid_json: { title: "The JSON recording could not be read" },
   partial_sample: { title: "The binary recording ends in the middle of a sample", hint: "A raw binary file holds x, y and z as f32 per sample: its size is a multiple of 12 bytes." },
   line_too_long: { title: "A line of the recording is too long" },
-  unknown_format: { title: "The file’s format was not recognised", hint: "Upload CSV, JSON or raw f32 binary." },
+  invalid_wav: { title: "The WAV file could not be read", hint: "It may be cut short, or use an encoding other than PCM or float." },
+  invalid_scale: { title: "The WAV scale is missing or does not fit", hint: "Integer PCM WAV needs the scale in m/s² per sample unit: one value, or one per channel." },
+  invalid_channels: { title: "The WAV channel list does not fit the file", hint: "Name each channel of the file once, in its order (x, y, z, floor_z, head_z …, or - for an unused one)." },
+  unknown_format: { title: "The file’s format was not recognised", hint: "Upload CSV, JSON, WAV or raw f32 binary." },
   // A failed assessment
   invalid_stored_request: { title: "The assessment failed", hint: "Its stored request is no longer valid: start a new assessment of the recording." },
   computation_panicked: { title: "The computation failed", hint: "This is a defect in the server, not caused by your file: tell the administrator, with the reason code." },
@@ -185,6 +193,16 @@ function problemKind(problem) {
 /** A message as a sentence: capital first letter (the service writes details in lower case). */
 export function sentence(text) {
   return text.charAt(0).toUpperCase() + text.slice(1);
+}
+
+/**
+ * The service's messages tell an API client what to send ("PATCH the operator", "date each with PATCH
+ * /api/v1/recordings/{id} {…}"); on the page, the reader does that with a form instead.
+ */
+export function pageWords(text) {
+  return String(text ?? "")
+    .replace(/;?\s*date each with PATCH \/api\/v1\/recordings\/\{id\}[\s\S]*$/, "; date each below.")
+    .replace(/PATCH the operator/g, "correct the operator’s profile on its page, under “Edit the profile”");
 }
 
 /**
@@ -231,7 +249,7 @@ export function explainProblem(error) {
   const alreadySaid = inFile && String(problem.detail || "").includes(`line ${problem.line}`);
   // What was wrong (detail), where (line, column, field), then what to do (the hint above).
   const first = [];
-  if (problem.detail) first.push(sentence(String(problem.detail)));
+  if (problem.detail) first.push(sentence(pageWords(problem.detail)));
   if (where.length && !alreadySaid) first.push(inFile ? `In the file at ${where.join(", ")}.` : `About the ${where.join(", ")}.`);
   lines.unshift(...first);
   if (Array.isArray(problem.errors)) {
@@ -240,4 +258,15 @@ export function explainProblem(error) {
     }
   }
   return { title, lines: lines.filter(Boolean), code };
+}
+
+/** A piece of a file name: letters, digits, dot, dash and underscore; anything else becomes "-". */
+export function fileNamePart(text) {
+  const cleaned = String(text ?? "").trim().replace(/[^A-Za-z0-9._-]+/g, "-").replace(/-+/g, "-").replace(/^[-.]+|[-.]+$/g, "");
+  return cleaned || "unnamed";
+}
+
+/** `<operator>-<from>-<to>.pdf`, an open bound named "start" / "today"'s date. */
+export function operatorReportFileName(externalId, from, to) {
+  return `${fileNamePart(externalId)}-${from || "start"}-${to || "end"}.pdf`;
 }

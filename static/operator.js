@@ -10,16 +10,20 @@ import {
   getOperator,
   operatorDays,
   operatorDaysCsv,
+  operatorPdf,
   operatorWorkingLife,
   updateRecording,
 } from "./api.js";
 import { classBadge } from "./badge.js";
-import { $, h, showProblem } from "./dom.js";
+import { $, h, saveBlob, showProblem } from "./dom.js";
 import { followAssessment } from "./follow.js";
 import {
   dateTime,
   explainProblem,
+  fileNamePart,
   num,
+  operatorReportFileName,
+  pageWords,
   progressFraction,
   sentence,
   shortId,
@@ -27,11 +31,62 @@ import {
   subjectFieldLabel,
   utcFromLocalInput,
 } from "./format.js";
+import { dayVerdicts } from "./explain.js";
+import { renderDeleteOperator, renderEditOperator } from "./operator-edit.js";
 import { card } from "./result.js";
 import { insertSvg } from "./svg.js";
 
 let controller = null;
-let csvUrl = null;
+
+/** The documents part: the operator PDF for a period and the days as CSV, fetched with the key and saved. */
+function setupDocuments(operator, onUnauthorized) {
+  const form = $("#operator-pdf-form");
+  const status = $("#operator-doc-status");
+  const problemBox = $("#operator-doc-problem");
+  const from = $("#operator-pdf-from");
+  const to = $("#operator-pdf-to");
+  status.textContent = "";
+  showProblem(problemBox, null);
+  const fetchAndSave = async (button, what, get, fileName) => {
+    showProblem(problemBox, null);
+    for (const input of [from, to]) input.removeAttribute("aria-invalid");
+    button.disabled = true;
+    status.textContent = `Preparing ${what}…`;
+    try {
+      const blob = await get();
+      saveBlob(blob, fileName);
+      status.textContent = `${sentence(what)} saved as ${fileName}.`;
+      form.dataset.saved = fileName;
+    } catch (err) {
+      if (err.status === 401) {
+        onUnauthorized();
+        return;
+      }
+      status.textContent = "";
+      const field = err.problem?.field;
+      if (field === "from") from.setAttribute("aria-invalid", "true");
+      if (field === "to") to.setAttribute("aria-invalid", "true");
+      showProblem(problemBox, explainProblem(err));
+      problemBox.focus();
+    } finally {
+      button.disabled = false;
+    }
+  };
+  form.onsubmit = (event) => {
+    event.preventDefault();
+    if (from.value && to.value && from.value > to.value) {
+      to.setAttribute("aria-invalid", "true");
+      showProblem(problemBox, { title: "The period ends before it starts", lines: ["Choose a last day on or after the first day."], code: null });
+      to.focus();
+      return;
+    }
+    const period = { from: from.value || undefined, to: to.value || undefined };
+    fetchAndSave($("#operator-pdf"), "the operator report", () => operatorPdf(operator.id, period), operatorReportFileName(operator.external_id, period.from, period.to));
+  };
+  const csv = $("#operator-csv");
+  csv.onclick = () =>
+    fetchAndSave(csv, "the days as CSV", async () => new Blob([await operatorDaysCsv(operator.id)], { type: "text/csv" }), `${fileNamePart(operator.external_id)}-days.csv`);
+}
 
 function cards(operator, life) {
   const last = operator.last_30_days || {};
@@ -221,7 +276,7 @@ function mismatchItem(m, index, signal, onAssessment, onUnauthorized) {
 function renderUndated(operator, reload, onUnauthorized) {
   const undated = Array.isArray(operator.undated_recordings) ? operator.undated_recordings : [];
   const warning = (operator.warnings || []).find((w) => w.code === "undated_recordings");
-  $("#operator-undated-warning").textContent = sentence(String(warning?.message || `${undated.length} recording(s) have no date, so they count on no day.`));
+  $("#operator-undated-warning").textContent = sentence(pageWords(warning?.message || `${undated.length} recording(s) have no date, so they count on no day; date each below.`));
   $("#operator-undated-list").replaceChildren(...undated.map((rec, i) => undatedItem(rec, i, reload, onUnauthorized)));
   $("#operator-undated").hidden = undated.length === 0;
 }
@@ -255,7 +310,7 @@ async function plot(container, id, name, label, signal) {
  * Shows operator `id`. With `refresh` (after dating a recording) the page stays as it is while it reloads,
  * and `notice` says what changed.
  */
-export async function showOperator(id, { onUnauthorized, onAssessment = () => {}, refresh = false, notice = "" }) {
+export async function showOperator(id, { onUnauthorized, onAssessment = () => {}, onDeleted = () => {}, refresh = false, notice = "" }) {
   controller?.abort();
   controller = new AbortController();
   const { signal } = controller;
@@ -301,7 +356,12 @@ export async function showOperator(id, { onUnauthorized, onAssessment = () => {}
     `${operator.days_per_year} days a year`,
   ].filter(Boolean).join(" · ");
   $("#operator-cards").replaceChildren(...cards(operator, life).map(card));
-  const reload = (text) => showOperator(id, { onUnauthorized, onAssessment, refresh: true, notice: text });
+  // The newest day's verdict, and the working life's.
+  const verdicts = dayVerdicts(days[days.length - 1], days.length ? operator : null);
+  $("#operator-verdicts").replaceChildren(...verdicts);
+  $("#operator-verdicts").hidden = verdicts.length === 0;
+  $("#operator-verdicts-empty").hidden = verdicts.length > 0;
+  const reload = (text) => showOperator(id, { onUnauthorized, onAssessment, onDeleted, refresh: true, notice: text });
   renderWarnings(operator);
   renderUndated(operator, reload, onUnauthorized);
   renderMismatches(operator, signal, onAssessment, onUnauthorized);
@@ -310,19 +370,16 @@ export async function showOperator(id, { onUnauthorized, onAssessment = () => {}
   $("#operator-days-empty").hidden = days.length > 0;
   $("#operator-life-note").textContent = life
     ? `Assumptions: ${life.assumptions.join("; ")}`
-    : `No working life: ${lifeProblem?.lines[0] || lifeProblem?.title || "not available"}`;
-  const csvLink = $("#operator-csv");
-  csvLink.onclick = async (event) => {
-    event.preventDefault();
-    try {
-      if (csvUrl) URL.revokeObjectURL(csvUrl);
-      csvUrl = URL.createObjectURL(new Blob([await operatorDaysCsv(id)], { type: "text/csv" }));
-      const a = h("a", { href: csvUrl, download: `operator-${operator.external_id}-days.csv` });
-      a.click();
-    } catch (err) {
-      showProblem(problemBox, explainProblem(err));
-    }
-  };
+    : operator.birth_year
+      ? `No working life: ${lifeProblem?.lines[0] || lifeProblem?.title || "not available"}`
+      : "No working life yet: the profile has no birth year. Add it under “Edit the profile” below.";
+  setupDocuments(operator, onUnauthorized);
+  $("#operator-recordings").href = `#/recordings?${new URLSearchParams({ operator_id: operator.external_id })}`;
+  renderEditOperator($("#operator-edit-body"), operator, {
+    onUnauthorized,
+    onSaved: () => reload("The profile is saved. Assessments that took a changed value from it are listed below for re-assessment."),
+  });
+  renderDeleteOperator($("#operator-delete-body"), operator, { onUnauthorized, onDeleted: (mode, name) => onDeleted(mode, name) });
   body.hidden = false;
   if (notice) {
     noticeLine.textContent = notice;

@@ -2,10 +2,11 @@
 // (measured or a what-if scenario), whether a newer assessment supersedes it, where the subject values came
 // from, and a delete button with a confirmation.
 
-import { deleteAssessment, fetchPlot, getRecording } from "./api.js";
-import { CHANNEL_PLOTS, renderChannelParts } from "./channels.js";
-import { $, h, showProblem } from "./dom.js";
-import { dateTime, explainProblem, int, num, progressFraction, riskClass, sentence, shortId, sourceLabel, statusLabel } from "./format.js";
+import { assessmentPdf, deleteAssessment, fetchPlot, getRecording } from "./api.js";
+import { CHANNEL_PLOTS, renderChannelParts, scenarioTitle } from "./channels.js";
+import { $, h, saveBlob, showProblem } from "./dom.js";
+import { dateTime, explainProblem, fileNamePart, int, num, progressFraction, riskClass, sentence, shortId, sourceLabel, statusLabel } from "./format.js";
+import { explainPanel, reportVerdicts } from "./explain.js";
 import { followAssessment } from "./follow.js";
 import { insertSvg } from "./svg.js";
 
@@ -138,6 +139,7 @@ export function card(item) {
     risk ? h("p", { class: "stat-class", dataset: { class: item.class ?? "" } }, risk.label) : null,
     available ? null : h("p", { class: "stat-class" }, "Not computed for this recording"),
     item.note && available ? h("p", { class: "stat-note" }, item.note) : null,
+    available ? explainPanel(item.key) : null,
   );
 }
 
@@ -348,7 +350,10 @@ async function renderMeta(assessment) {
     measured ? `measured ${dateTime(measured)}` : null,
     assessment.created_at ? `assessed ${dateTime(assessment.created_at)}` : null,
   ].filter(Boolean);
-  meta.textContent = parts.join(" · ");
+  meta.replaceChildren(
+    parts.join(" · "),
+    assessment.recording_id ? h("span", {}, parts.length ? " · " : "", h("a", { href: `#/recordings/${encodeURIComponent(assessment.recording_id)}`, id: "result-recording-link" }, "the recording and all its assessments")) : null,
+  );
 }
 
 /** Measured or scenario: a scenario names (and links to) its baseline. */
@@ -454,6 +459,46 @@ function setupDelete(assessment, { onDeleted, onUnauthorized }) {
 let controller = null;
 let rawUrl = null;
 
+/** `<operator>-<measured day>-<kind>-<id>.pdf`, from what the assessment's recording is labelled with. */
+export function assessmentPdfName(assessment, recording = {}) {
+  const operator = assessment.operator_id ?? recording.operator_id ?? recording.labels?.operator_id;
+  const measured = assessment.measured_at ?? recording.measured_at ?? recording.labels?.measured_at;
+  const day = typeof measured === "string" && /^\d{4}-\d{2}-\d{2}/.test(measured) ? measured.slice(0, 10) : "undated";
+  const kind = kindOf(assessment) === "scenario" ? "scenario" : "assessment";
+  return `${fileNamePart(operator || "no-operator")}-${day}-${kind}-${String(assessment.id).slice(0, 8)}.pdf`;
+}
+
+function setupPdf(assessment, onUnauthorized) {
+  const button = $("#result-pdf");
+  const status = $("#result-pdf-status");
+  const problemBox = $("#result-pdf-problem");
+  status.textContent = "";
+  showProblem(problemBox, null);
+  button.onclick = async () => {
+    showProblem(problemBox, null);
+    button.disabled = true;
+    status.textContent = "Preparing the PDF report…";
+    try {
+      const recording = assessment.recording_id && !assessment.operator_id ? await getRecording(assessment.recording_id).catch(() => ({})) : {};
+      const blob = await assessmentPdf(assessment.id);
+      const name = assessmentPdfName(assessment, recording);
+      saveBlob(blob, name);
+      status.textContent = `The PDF report is saved as ${name}.`;
+      button.dataset.saved = name;
+    } catch (err) {
+      status.textContent = "";
+      if (err.status === 401) {
+        onUnauthorized();
+        return;
+      }
+      showProblem(problemBox, explainProblem(err));
+      problemBox.focus();
+    } finally {
+      button.disabled = false;
+    }
+  };
+}
+
 /** Shows assessment `id`, following its job first when it is not finished yet. */
 export async function showResult(id, { onUnauthorized, onDeleted }) {
   controller?.abort();
@@ -506,18 +551,31 @@ export async function showResult(id, { onUnauthorized, onDeleted }) {
     showProblem(problemBox, { title: "The server sent no report", lines: ["The assessment is marked done but has no report."] });
     return;
   }
-  $("#result-title").textContent = "Assessment result";
+  const scenario = kindOf(assessment) === "scenario";
+  // A scenario says so first, and leads with its comparison; its figures are computed, not measured.
+  $("#result-title").textContent = scenario ? scenarioTitle(assessment, report) : "Assessment result";
+  document.title = `${scenario ? "Scenario" : "Assessment"} — spinedose`;
+  const cardsTitle = $("#cards-title");
+  cardsTitle.textContent = scenario ? "The scenario’s figures (computed, not measured)" : "Headline figures";
+  cardsTitle.classList.toggle("visually-hidden", !scenario);
   renderWarnings(report);
+  const verdicts = reportVerdicts(report);
+  $("#verdicts").replaceChildren(...verdicts);
+  $("#verdicts").hidden = verdicts.length === 0;
+  $("#verdicts-title").textContent = scenario ? "What the scenario’s figures would mean" : "What it means";
   $("#cards").replaceChildren(...headline(report).map(card));
   renderTables(report);
   renderInputs(assessment, report);
   renderOptions(assessment, report);
-  renderChannelParts(assessment, report);
+  const recording = assessment.recording_id ? await getRecording(assessment.recording_id).catch(() => null) : null;
+  if (signal.aborted) return;
+  renderChannelParts(assessment, report, recording);
   if (rawUrl) URL.revokeObjectURL(rawUrl);
   rawUrl = URL.createObjectURL(new Blob([JSON.stringify(assessment, null, 2)], { type: "application/json" }));
   const raw = $("#raw-json");
   raw.href = rawUrl;
   raw.download = `assessment-${id}.json`;
+  setupPdf({ ...assessment, id: assessment.id ?? id }, onUnauthorized);
   body.hidden = false;
   await renderPlots(id, report, signal, onUnauthorized);
   document.body.dataset.resultReady = id;

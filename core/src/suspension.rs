@@ -54,7 +54,11 @@ pub enum SuspensionError {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(try_from = "SuspensionInput", into = "SuspensionInput")]
 pub struct Suspension {
+    /// f_n, Hz, 0.5 to 20 ([`NATURAL_FREQUENCY_RANGE_HZ`]).
+    #[cfg_attr(feature = "openapi", schema(minimum = 0.5, maximum = 20.0))]
     natural_frequency_hz: f64,
+    /// ζ = c / (2 √(k m)), 0.01 to 2 ([`DAMPING_RATIO_RANGE`]).
+    #[cfg_attr(feature = "openapi", schema(minimum = 0.01, maximum = 2.0))]
     damping_ratio: f64,
 }
 
@@ -63,9 +67,11 @@ pub struct Suspension {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SuspensionInput {
-    /// f_n, Hz.
+    /// f_n, Hz, 0.5 to 20.
+    #[cfg_attr(feature = "openapi", schema(minimum = 0.5, maximum = 20.0))]
     pub natural_frequency_hz: f64,
-    /// ζ = c / (2 √(k m)).
+    /// ζ = c / (2 √(k m)), 0.01 to 2.
+    #[cfg_attr(feature = "openapi", schema(minimum = 0.01, maximum = 2.0))]
     pub damping_ratio: f64,
 }
 

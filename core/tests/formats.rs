@@ -595,3 +595,23 @@ fn a_comment_or_a_json_field_that_names_other_units_is_a_conflict_too() {
     raw.units = Some(Units::G);
     assert!(decode(RAW, &raw).is_ok());
 }
+
+#[test]
+fn rates_and_spans_outside_physical_bounds_are_refused() {
+    // Times 0, 1e300, 2e300: a "rate" of 1e-300 Hz.
+    let e = csv("t,x,y,z\n0,0,0,1\n1e300,0,0,1\n2e300,0,0,1\n").unwrap_err();
+    assert_eq!(e.kind, IngestErrorKind::InvalidSampleRate);
+    assert!(e.message.contains("outside the 1 Hz"), "{e}");
+    assert!(e.message.len() < 200, "{e}");
+    // A declared rate beyond 100 kHz, and one at the bound.
+    let rated = |hz: f64| IngestOptions {
+        sample_rate: Some(SampleRate::new(hz).unwrap()),
+        ..named("upload.csv")
+    };
+    let rows = "x,y,z\n0,0,1\n0,0,1\n0,0,1\n";
+    assert!(decode(rows.as_bytes(), &rated(200_000.0)).is_err());
+    assert!(decode(rows.as_bytes(), &rated(100_000.0)).is_ok());
+    // Four samples at 1 Hz span 4 s; at 1e-6 Hz the rate is refused before the span is judged.
+    assert!(decode(rows.as_bytes(), &rated(1.0)).is_ok());
+    assert!(decode(rows.as_bytes(), &rated(1e-6)).is_err());
+}

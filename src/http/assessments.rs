@@ -245,7 +245,7 @@ pub(super) fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, Api
 #[utoipa::path(
     post, path = "/api/v1/assessments", tag = "assessments", operation_id = "create_assessment",
     request_body = NewAssessment,
-    params(("Idempotency-Key" = Option<String>, Header, description = "Makes a retried submission return the first assessment (1–255 visible ASCII characters)")),
+    params(("Idempotency-Key" = Option<String>, Header, min_length = 1, max_length = 255, pattern = r"^[!-~]+$", description = "Makes a retried submission return the first assessment (1–255 visible ASCII characters; anything else is a 400)")),
     responses(
         (status = 202, description = "Queued (or, for a replayed Idempotency-Key, the first assessment)", body = AssessmentView,
          headers(("Location" = String, description = "Path to poll"),

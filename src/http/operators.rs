@@ -478,6 +478,7 @@ pub enum OperatorSort {
 #[into_params(parameter_in = Query)]
 pub struct ListOperatorsQuery {
     /// The previous page's `next_cursor` (opaque; only valid with the same `sort`; empty is the first page).
+    #[param(max_length = 64, pattern = r"^[0-9a-f-]*$")]
     pub cursor: Option<String>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]

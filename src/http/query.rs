@@ -16,6 +16,7 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for ApiQuery<T> {
 
     async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, ApiError> {
         let query = parts.uri.query().unwrap_or_default();
+        refuse_non_utf8(query)?;
         let de = serde_urlencoded::Deserializer::new(form_urlencoded::parse(query.as_bytes()));
         serde_path_to_error::deserialize(de).map(Self).map_err(|e| {
             let field = e.path().to_string();
@@ -33,6 +34,31 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for ApiQuery<T> {
             }
         })
     }
+}
+
+/// A parameter whose name or value is not UTF-8 once percent-decoded is refused naming it: decoded lossily
+/// it would be stored with U+FFFD in place of what the client sent.
+fn refuse_non_utf8(query: &str) -> Result<(), ApiError> {
+    let decoded = |text: &str| {
+        let plus_as_space = text.replace('+', " ");
+        percent_encoding::percent_decode_str(&plus_as_space)
+            .decode_utf8()
+            .map(|s| s.into_owned())
+    };
+    for pair in query.split('&').filter(|p| !p.is_empty()) {
+        let (name, value) = pair.split_once('=').unwrap_or((pair, ""));
+        let name_text = decoded(name);
+        if name_text.is_err() || decoded(value).is_err() {
+            let field = name_text.unwrap_or_else(|_| name.to_owned());
+            return Err(ApiError::InvalidQuery {
+                detail: format!(
+                    "{field}: not UTF-8 once percent-decoded (escape UTF-8 bytes, e.g. %C3%A9 for é)"
+                ),
+                field,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The largest page of a list.

@@ -365,7 +365,7 @@ fn header_str(headers: &HeaderMap, name: impl header::AsHeaderName) -> Option<&s
     post, path = "/api/v1/recordings", tag = "recordings", operation_id = "upload_recording",
     params(
         UploadQuery,
-        ("Idempotency-Key" = Option<String>, Header, description = "Makes a retried upload return the first result"),
+        ("Idempotency-Key" = Option<String>, Header, min_length = 1, max_length = 255, pattern = r"^[!-~]+$", description = "Makes a retried upload return the first result (1–255 visible ASCII characters; anything else is a 400)"),
         ("Content-Encoding" = Option<content_encoding::UploadCoding>, Header, nullable = false, description = "`gzip` or `zstd` for a compressed body (decompressed as it arrives; the upload limit counts the decompressed bytes), or `identity`; any other coding is 415"),
     ),
     request_body(description = "The recording file, or multipart with `file` and `metadata`", content(
@@ -455,7 +455,7 @@ async fn receive(
         .unwrap_or("")
         .trim()
         .to_ascii_lowercase();
-    let idempotency_key = header_str(&headers, "idempotency-key").map(str::to_owned);
+    let idempotency_key = super::assessments::idempotency_key(&headers)?;
     super::tenant_limits::check_storage(&ctx, tenant, 0, idempotency_key.as_deref()).await?;
     let query_string = request.uri().query().unwrap_or("").to_owned();
     let mut labels = q.labels();
@@ -470,7 +470,7 @@ async fn receive(
                     detail: e.body_text(),
                 })?;
         let mut result = None;
-        let mut metadata_sha = String::new();
+        let mut metadata_sha: Option<String> = None;
         while let Some(mut field) = multipart
             .next_field()
             .await
@@ -478,10 +478,13 @@ async fn receive(
         {
             match field.name() {
                 Some("metadata") => {
+                    if metadata_sha.is_some() {
+                        return Err(second_part("metadata"));
+                    }
                     let text = metadata_text(&ctx, &mut field)
                         .await
                         .map_err(|e| read_error(&ctx, &outcome, e))?;
-                    metadata_sha = hex::encode(Sha256::digest(text.as_bytes()));
+                    metadata_sha = Some(hex::encode(Sha256::digest(text.as_bytes())));
                     let m: UploadMetadata =
                         serde_json::from_str(&text).map_err(|e| ApiError::InvalidBody {
                             field: Some("metadata".into()),
@@ -489,12 +492,13 @@ async fn receive(
                         })?;
                     m.check_labels()?;
                     labels = Labels::new(
-                        m.operator_id.or(labels.operator_id),
-                        m.vehicle_id.or(labels.vehicle_id),
-                        m.measured_at.or(labels.measured_at),
+                        one_label("operator_id", m.operator_id, labels.operator_id)?,
+                        one_label("vehicle_id", m.vehicle_id, labels.vehicle_id)?,
+                        one_label("measured_at", m.measured_at, labels.measured_at)?,
                     );
                 }
-                Some("file") if result.is_none() => {
+                Some("file") if result.is_some() => return Err(second_part("file")),
+                Some("file") => {
                     if options.file_name.is_none() {
                         options.file_name = field.file_name().map(str::to_owned);
                         check_label("file_name", options.file_name.as_deref())?;
@@ -521,7 +525,7 @@ async fn receive(
         let (decoded, sha) = result.ok_or_else(|| ApiError::BadRequest {
             detail: "multipart upload without a `file` part".into(),
         })?;
-        (decoded, sha, metadata_sha)
+        (decoded, sha, metadata_sha.unwrap_or_default())
     } else {
         let Some(inferred) = format_for(&mime) else {
             return Err(ApiError::UnsupportedMediaType(content_type));
@@ -577,6 +581,33 @@ async fn receive(
             Ok(with_location(StatusCode::OK, &id, (*first).into()))
         }
         Inserted::KeyReused => Err(ApiError::IdempotencyKeyReused),
+    }
+}
+
+/// A multipart upload takes one `file` and at most one `metadata` part: a second would be dropped silently.
+fn second_part(name: &str) -> ApiError {
+    ApiError::InvalidBody {
+        field: Some(name.into()),
+        detail: format!(
+            "the multipart body has a second `{name}` part; send one recording (and one metadata part) per upload"
+        ),
+    }
+}
+
+/// A label given both in the metadata part and in the query string must agree: neither silently wins.
+fn one_label(
+    field: &str,
+    metadata: Option<String>,
+    query: Option<String>,
+) -> Result<Option<String>, ApiError> {
+    match (metadata, query) {
+        (Some(m), Some(q)) if m != q => Err(ApiError::InvalidLabel {
+            field: field.into(),
+            detail: format!(
+                "{field} is {m:?} in the metadata part but {q:?} in the query string; give it once"
+            ),
+        }),
+        (m, q) => Ok(m.or(q)),
     }
 }
 

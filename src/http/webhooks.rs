@@ -28,7 +28,7 @@ pub struct NewWebhook {
     /// network the tenant trusts: the events then travel unencrypted), at most 2048 characters, without
     /// credentials. Private, loopback and link-local targets are refused unless the server runs with
     /// `--webhook-allow-private`.
-    #[schema(max_length = 2048)]
+    #[schema(max_length = 2048, format = "uri")]
     pub url: String,
     /// The event types to deliver: one or more.
     #[schema(min_items = 1)]
@@ -181,6 +181,7 @@ pub async fn create(
 #[into_params(parameter_in = Query)]
 pub struct PageQuery {
     /// The previous page's `next_cursor` (empty is the first page).
+    #[param(max_length = 64, pattern = r"^[0-9a-f-]*$")]
     pub cursor: Option<String>,
     /// Page size, 1..=500 (default 50).
     #[param(minimum = 1, maximum = 500)]

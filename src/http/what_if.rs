@@ -24,7 +24,7 @@ use spinedose_core::what_if::{Scenario, ScenarioError};
 #[utoipa::path(
     post, path = "/api/v1/assessments/{id}/what-if", tag = "assessments", operation_id = "create_what_if",
     params(("id" = String, Path, description = "The baseline assessment's id"),
-           ("Idempotency-Key" = Option<String>, Header, description = "Makes a retried submission return the first assessment (1–255 visible ASCII characters)")),
+           ("Idempotency-Key" = Option<String>, Header, min_length = 1, max_length = 255, pattern = r"^[!-~]+$", description = "Makes a retried submission return the first assessment (1–255 visible ASCII characters; anything else is a 400)")),
     request_body = Scenario,
     responses(
         (status = 202, description = "Queued (or, for a replayed Idempotency-Key, the first assessment)", body = super::assessments::AssessmentView,

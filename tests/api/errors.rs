@@ -255,3 +255,82 @@ async fn unknown_query_parameters_and_two_scenarios_are_named() {
     );
     app.stop().await;
 }
+
+#[tokio::test]
+async fn one_idempotency_key_rule_and_no_silent_part_or_label() {
+    let app = spawn_app().await;
+    let body = json_recording(400, 200.0);
+    // The assessments' rule on uploads too: 1–255 visible ASCII, else 400 (nothing stored).
+    for key in ["", &"k".repeat(256), "clé"] {
+        let r = app
+            .post("/api/v1/recordings")
+            .header("content-type", "application/json")
+            .header("idempotency-key", key.as_bytes())
+            .body(body.clone())
+            .send()
+            .await
+            .unwrap();
+        let p = problem(r, 400).await;
+        assert!(p["detail"].as_str().unwrap().contains("1 to 255"), "{p}");
+    }
+    assert_eq!(
+        app.get_json("/api/v1/recordings").await["items"]
+            .as_array()
+            .unwrap()
+            .len(),
+        0
+    );
+    // Bytes that are not UTF-8 once percent-decoded are refused naming the parameter, not stored as U+FFFD.
+    let p = problem(
+        app.upload(body.clone(), "application/json", "?vehicle_id=a%FFb")
+            .await,
+        400,
+    )
+    .await;
+    assert_eq!(p["field"], "vehicle_id");
+    // A second `file` part, a second `metadata` part, a label given twice differently: each refused.
+    let part = |text: &str| reqwest::multipart::Part::text(text.to_owned());
+    let file = || reqwest::multipart::Part::bytes(body.clone().into_bytes()).file_name("r.json");
+    let cases = [
+        (
+            reqwest::multipart::Form::new()
+                .part("file", file())
+                .part("file", file()),
+            "",
+            "file",
+        ),
+        (
+            reqwest::multipart::Form::new()
+                .part("metadata", part(r#"{"vehicle_id": "a"}"#))
+                .part("metadata", part(r#"{"vehicle_id": "b"}"#))
+                .part("file", file()),
+            "",
+            "metadata",
+        ),
+        (
+            reqwest::multipart::Form::new()
+                .part("metadata", part(r#"{"operator_id": "op-a"}"#))
+                .part("file", file()),
+            "?operator_id=op-b",
+            "operator_id",
+        ),
+    ];
+    for (form, query, field) in cases {
+        let r = app
+            .post(&format!("/api/v1/recordings{query}"))
+            .multipart(form)
+            .send()
+            .await
+            .unwrap();
+        let p = problem(r, 422).await;
+        assert_eq!(p["field"], field, "{p}");
+    }
+    assert_eq!(
+        app.get_json("/api/v1/recordings").await["items"]
+            .as_array()
+            .unwrap()
+            .len(),
+        0
+    );
+    app.stop().await;
+}

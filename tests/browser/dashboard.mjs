@@ -19,6 +19,17 @@
 // phone width) go to ARTIFACT_DIR (default tests/artifacts/). With CHANNELS_FILE (a CSV with floor and
 // head channels) it also checks the seat-isolation and model-against-the-head figures and plots of its
 // result, runs a what-if from the result page's form and checks the comparison shown against the API's.
+// Then (issue 29) it checks that the upload form starts fresh for each upload (nothing of the previous one
+// carried over), follows the kind of file (a WAV: channels and scale, no sample rate; .wav in the picker) and
+// shows a refusal beside the field it names (a PCM WAV without its scale, a sample rate the file
+// contradicts); that each result shows a verdict per regulation (the API's classes) and a "What this means"
+// panel per figure, and the footer both ISO 2631-5 editions; it creates, edits and deletes operators from
+// the fleet and operator pages (a refusal beside its field, the cascade choice), saves the operator PDF for
+// a period, the days and the fleet as CSV and an assessment's PDF (fetched with the key, named after the
+// operator and the period); runs a duration scenario on a recording without floor_z (the seat scenario
+// disabled with its reason; the scenario's page says so at the top and leads with the comparison); and
+// lists the recordings (operator filter), one recording's assessments by standing, assesses it again with
+// other parameters and deletes a recording (refused while assessments refer to it, then with them).
 // Exit code 0 only when everything held.
 
 import { mkdir, readFile } from "node:fs/promises";
@@ -161,8 +172,34 @@ const OPTION_LABELS = {
 const sorted = (object) => (object && typeof object === "object" ? Object.fromEntries(Object.entries(object).sort(([a], [b]) => a.localeCompare(b))) : object);
 const sameObject = (a, b) => JSON.stringify(sorted(a)) === JSON.stringify(sorted(b));
 
+const DIRECTIVE_ORDER = { below_action: 0, above_action: 1, above_limit: 2 };
+const DIRECTIVE_WORDS = { below_action: /below the exposure action value/, above_action: /above the action value: the employer must act/, above_limit: /above the limit value: the operator must not be exposed/ };
+
+/** A verdict per regulation at the top (the worse Directive class, the R classes of both editions) and a panel per figure. */
+async function checkVerdictsShown(page, report, label) {
+  const eu = report.iso2631_1?.eu_2002_44;
+  const worse = eu ? (DIRECTIVE_ORDER[eu.vdv] > DIRECTIVE_ORDER[eu.a8] ? eu.vdv : eu.a8) : null;
+  const verdict = async (key) => {
+    const item = page.locator(`#verdicts [data-verdict="${key}"]`);
+    return (await item.count()) === 1 ? { code: await item.getAttribute("data-class"), text: (await item.innerText()).trim() } : null;
+  };
+  const directive = await verdict("directive");
+  check(Boolean(directive) && directive.code === worse && DIRECTIVE_WORDS[worse].test(directive.text), `${label}: the Directive verdict is the API's worse class ${worse}: "${directive?.text}"`);
+  const v2004 = await verdict("iso2631_5_2004");
+  check(Boolean(v2004) && v2004.code === report.iso2631_5?.r_risk && v2004.text.startsWith("ISO 2631-5:2004"), `${label}: the ISO 2631-5:2004 verdict carries the API's R class ${report.iso2631_5?.r_risk}: "${v2004?.text}"`);
+  const v2018 = await verdict("iso2631_5_2018");
+  check(Boolean(v2018) && v2018.code === report.iso2631_5_2018?.r_risk && v2018.text.startsWith("ISO 2631-5:2018"), `${label}: the ISO 2631-5:2018 verdict carries the API's class ${report.iso2631_5_2018?.r_risk}: "${v2018?.text}"`);
+  const panels = await page.locator("#cards [data-card]").evaluateAll((cards) => cards.filter((c) => c.dataset.value !== "").map((c) => [c.dataset.card, Boolean(c.querySelector("details.explain summary")) && /Measures:[\s\S]*Threshold:[\s\S]*Usually lowered by:/.test(c.querySelector("details.explain").textContent)]));
+  check(panels.length > 0 && panels.every(([, has]) => has), `${label}: every figure shown has a “What this means” panel (measures, threshold, what lowers it): ${panels.filter(([, has]) => !has).map(([k]) => k).join(", ") || "all"}`);
+  const footer = (await page.locator(".site-footer").innerText()).trim();
+  check(footer.includes("ISO 2631-5:2004") && footer.includes("ISO 2631-5:2018"), `the footer names both ISO 2631-5 editions: "${footer}"`);
+  const spellings = await page.locator("#view-result").evaluate((el) => (el.innerText.match(/m\/s\^?1\.75|m\/s<sup>|m\/s2\b/g) || []).length);
+  check(spellings === 0, `${label}: one spelling per unit (m/s¹·⁷⁵, m/s²): ${spellings} other spelling(s)`);
+}
+
 /** The cards and the per-axis tables on the page agree with `report` (the API's own). */
 async function checkReportShown(page, report, label) {
+  await checkVerdictsShown(page, report, label);
   for (const [key, source] of Object.entries(CARDS)) {
     const card = page.locator(`#cards [data-card="${key}"]`);
     check((await card.count()) === 1, `${label}: card ${key} is present`);
@@ -281,6 +318,107 @@ function checkProfileFieldsSent(body, assessment, typed, label) {
   }
 }
 
+/** The upload form as a fresh one: every field at its HTML default, Advanced closed, nothing kept. */
+async function checkFreshUploadForm(page, label) {
+  const state = await page.evaluate(() => {
+    const form = document.querySelector("#upload-form");
+    const off = [];
+    for (const el of form.elements) {
+      if (!el.name || el.type === "submit") continue;
+      if (el.type === "checkbox" || el.type === "radio") {
+        if (el.checked !== el.defaultChecked) off.push(el.name);
+      } else if (el.tagName === "SELECT") {
+        const def = [...el.options].find((o) => o.defaultSelected)?.value ?? el.options[0]?.value ?? "";
+        if (el.value !== def) off.push(`${el.name}=${el.value}`);
+      } else if (el.type === "file") {
+        if (el.files.length) off.push("file");
+      } else if (el.value !== el.defaultValue) off.push(`${el.name}=${el.value}`);
+    }
+    return { off, advanced: document.querySelector("#advanced").open, kept: !document.querySelector("#upload-kept").hidden, chosen: document.querySelector("#file-chosen").textContent };
+  });
+  check(state.off.length === 0 && !state.advanced && !state.kept && state.chosen === "", `${label}: every field of the upload form is back at its default (changed: ${state.off.join(", ") || "none"}; Advanced ${state.advanced ? "open" : "closed"})`);
+}
+
+/** A 16-bit PCM WAV: `channels` interleaved channels of `seconds` at `rate` Hz, a 2 Hz sine on each. */
+function pcmWav(channels, rate, seconds) {
+  const frames = Math.round(rate * seconds);
+  const data = Buffer.alloc(frames * channels * 2);
+  for (let i = 0; i < frames; i += 1) {
+    for (let c = 0; c < channels; c += 1) data.writeInt16LE(Math.round(8000 * Math.sin((2 * Math.PI * 2 * i) / rate + c)), (i * channels + c) * 2);
+  }
+  const header = Buffer.alloc(44);
+  header.write("RIFF", 0);
+  header.writeUInt32LE(36 + data.length, 4);
+  header.write("WAVE", 8);
+  header.write("fmt ", 12);
+  header.writeUInt32LE(16, 16);
+  header.writeUInt16LE(1, 20);
+  header.writeUInt16LE(channels, 22);
+  header.writeUInt32LE(rate, 24);
+  header.writeUInt32LE(rate * channels * 2, 28);
+  header.writeUInt16LE(channels * 2, 32);
+  header.writeUInt16LE(16, 34);
+  header.write("data", 36);
+  header.writeUInt32LE(data.length, 40);
+  return Buffer.concat([header, data]);
+}
+
+/**
+ * The fields follow the kind of file (WAV: channels and scale, no sample rate; CSV: the sample rate), the
+ * picker offers .wav, and a refusal that names a field is shown beside it: a PCM WAV without its scale
+ * (`scale_ms2_per_unit`), then a CSV whose time column contradicts the sample rate typed.
+ */
+async function checkFileKinds(page) {
+  const accept = await page.locator("#file").getAttribute("accept");
+  check(/\.wav/.test(accept), `the file picker offers .wav: ${accept}`);
+  const visible = async () => Object.fromEntries(await Promise.all(["sample_rate_hz", "channels", "scale_ms2_per_unit", "axis_map"].map(async (name) => [name, await page.locator(`#upload-form [name="${name}"]`).isVisible()])));
+  await page.getByLabel("Seat acceleration file").setInputFiles({ name: "seat.wav", mimeType: "audio/wav", buffer: pcmWav(3, 200, 20) });
+  const wav = await visible();
+  check(!wav.sample_rate_hz && wav.channels && wav.scale_ms2_per_unit && wav.axis_map, `a WAV shows the channel list, the scale and the axis map, not the sample rate: ${JSON.stringify(wav)}`);
+  await axeCheck(page, "the new-assessment form for a WAV file");
+  await page.getByRole("button", { name: "Upload and assess" }).click();
+  const scaleError = page.locator('[data-error-for="scale_ms2_per_unit"]');
+  await page.waitForFunction(() => document.querySelector('[data-error-for="scale_ms2_per_unit"]')?.textContent.trim(), null, { timeout: 30_000 });
+  const scaleText = (await scaleError.innerText()).trim();
+  check(/scale/i.test(scaleText) && (await page.getByLabel("Scale (m/s² per sample unit)").getAttribute("aria-invalid")) === "true", `a PCM WAV without its scale: the refusal is shown beside the scale field: "${scaleText}"`);
+  await axeCheck(page, "the new-assessment form with a refusal beside a field");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-form-wav-refusal-desktop.png"), fullPage: true });
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  await axeCheck(page, "the new-assessment form with a refusal beside a field, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-form-wav-refusal-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+  // With its scale and channel list, the WAV is taken (201): its summary names the rate from the file.
+  const wavUploads = [];
+  const onRequest = (req) => {
+    if (req.method() === "POST" && new URL(req.url()).pathname === "/api/v1/recordings") wavUploads.push(new URL(req.url()).searchParams);
+  };
+  page.on("request", onRequest);
+  await page.getByLabel("Scale (m/s² per sample unit)").fill("0.001");
+  await page.getByLabel("WAV channels").fill("x,y,z");
+  await page.getByRole("button", { name: "Upload and assess" }).click();
+  await page.waitForFunction(() => /Starting the assessment|Assessment|Done/.test(document.querySelector("#job-status")?.textContent || ""), null, { timeout: 30_000 });
+  page.off("request", onRequest);
+  const sent = wavUploads[wavUploads.length - 1];
+  check(sent && sent.get("scale_ms2_per_unit") === "0.001" && sent.get("channels") === "x,y,z" && sent.get("format") === "wav" && !sent.has("sample_rate_hz"), `the WAV upload sent its scale and channels, no sample rate: ${sent?.toString()}`);
+  await page.waitForFunction(() => document.body.dataset.resultReady, null, { timeout: RESULT_TIMEOUT_MS });
+  await page.locator("#account").getByRole("link", { name: "New assessment" }).click();
+  await page.locator("#view-new").waitFor({ state: "visible" });
+  await checkFreshUploadForm(page, "after the WAV upload");
+
+  // A CSV with a time column and a sample rate that contradicts it: refused beside the sample rate.
+  await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
+  const csv = await visible();
+  check(csv.sample_rate_hz && !csv.channels && !csv.scale_ms2_per_unit && csv.axis_map, `a CSV shows the sample rate and the axis map, not the WAV fields: ${JSON.stringify(csv)}`);
+  await page.getByLabel("Sample rate (Hz)").fill("123");
+  await page.getByRole("button", { name: "Upload and assess" }).click();
+  await page.waitForFunction(() => document.querySelector('[data-error-for="sample_rate_hz"]')?.textContent.trim(), null, { timeout: 30_000 });
+  const rateText = (await page.locator('[data-error-for="sample_rate_hz"]').innerText()).trim();
+  const code = (await page.locator("#job-problem").innerText()).match(/Reason code: (\S+)/)?.[1];
+  check(code === "sample_rate_mismatch" && /sample rate/i.test(rateText), `a sample rate the file contradicts is refused beside its field (${code}): "${rateText}"`);
+  await page.getByLabel("Sample rate (Hz)").fill("");
+}
+
 /** Waits for an assessment to finish through the API (the page's own polling is not relied on). */
 async function finished(id) {
   for (let i = 0; i < 1200; i += 1) {
@@ -319,6 +457,7 @@ async function checkChannels(page) {
     check((await svg.count()) > 0, `the ${name} plot is inline SVG`);
   }
   check(await page.locator("#what-if").isVisible(), "the result page offers what-if scenarios");
+  check(!(await page.locator("#wi-seat").isDisabled()) && (await page.locator("#wi-seat").isChecked()), "with a floor_z channel the seat scenario is offered and chosen");
   await axeCheck(page, "the result page of a recording with floor and head channels");
   await page.screenshot({ path: path.join(artifacts, "dashboard-channels-desktop.png"), fullPage: true });
 
@@ -340,6 +479,8 @@ async function checkChannels(page) {
     );
   }
   check(await page.locator("#what-if").isHidden(), "a what-if's page offers no what-if of itself");
+  const seatHeading = (await page.locator("#result-title").innerText()).trim();
+  check(seatHeading.startsWith(`Scenario of assessment ${baseline.id.slice(0, 8)}: `), `the seat scenario's page says so at the top: "${seatHeading}"`);
   await checkStandingShown(page, whatIf, "what-if");
   await axeCheck(page, "the what-if comparison");
   await page.screenshot({ path: path.join(artifacts, "dashboard-what-if-desktop.png"), fullPage: true });
@@ -353,6 +494,350 @@ async function checkChannels(page) {
   const baselineRow = page.locator(`#list-table tbody tr[data-id="${baseline.id}"]`);
   check((await baselineRow.count()) === 1 && (await baselineRow.locator('[data-tag="scenario"]').count()) === 0, "and not its baseline");
   await axeCheck(page, "the list with a scenario");
+}
+
+
+/** Clicks `trigger` (a locator) and returns the download it starts: its suggested name and its bytes. */
+async function download(page, trigger) {
+  const [file] = await Promise.all([page.waitForEvent("download", { timeout: 30_000 }), trigger.click()]);
+  const stream = await file.createReadStream();
+  const chunks = [];
+  for await (const chunk of stream) chunks.push(chunk);
+  return { name: file.suggestedFilename(), bytes: Buffer.concat(chunks) };
+}
+
+async function apiSend(method, pathname, body) {
+  const response = await fetch(new URL(pathname, baseUrl), {
+    method,
+    headers: { Authorization: `Bearer ${apiKey}`, ...(body === undefined ? {} : { "Content-Type": "application/json" }) },
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+  return response;
+}
+
+/**
+ * 15. Operators from the page: create (a refusal beside its field), edit the profile (an emptied field is
+ * cleared), delete (plain, refused while recordings carry the id; then with the recordings); the operator
+ * PDF for a period, the days and the fleet as CSV, the assessment's PDF, each fetched with the key.
+ */
+async function checkOperatorsAndDocuments(page, { me, day, assessmentId, patches, deletes }) {
+  await page.locator("#account").getByRole("link", { name: "Operators" }).click();
+  await page.locator("#view-fleet").waitFor({ state: "visible" });
+  await page.locator("#operator-new summary").click();
+  const createForm = page.locator("#operator-create-form");
+  await createForm.waitFor({ state: "visible" });
+  const unlabelled = await createForm.evaluate((form) => [...form.querySelectorAll("input, select")].filter((el) => el.labels.length === 0).map((el) => el.name));
+  check(unlabelled.length === 0, `every field of the new-operator form has a label${unlabelled.length ? ` (not: ${unlabelled.join(", ")})` : ""}`);
+  const hints = await createForm.evaluate((form) => Object.fromEntries([...form.querySelectorAll("input, select")].map((el) => [el.name, (el.getAttribute("aria-describedby") || "").split(/\s+/).map((ref) => document.getElementById(ref)?.textContent ?? "").join(" ")])));
+  check(/30 to 250 kg/.test(hints.body_mass_kg) && /1 to 98/.test(hints.retirement_age) && /1 to 366/.test(hints.days_per_year) && /1900/.test(hints.birth_year), `each profile field names its unit and range: ${JSON.stringify(hints)}`);
+  await axeCheck(page, "the new-operator form");
+  // Empty operator ID: refused beside the field, nothing sent.
+  await createForm.getByRole("button", { name: "Create the operator" }).click();
+  const idError = (await page.locator('#operator-create-form [data-error-for="external_id"]').innerText()).trim();
+  check(/operator ID/i.test(idError) && (await page.getByLabel("Operator ID", { exact: true }).getAttribute("aria-invalid")) === "true", `an empty operator ID is refused beside its field: "${idError}"`);
+  const profile = { external_id: "op-created-in-ui", display_name: "Created In UI", birth_year: 1975, exposure_start_year: 1999, retirement_age: 67, days_per_year: 220, body_mass_kg: 82.5, sex: "female" };
+  const fill = async (form, values) => {
+    for (const [name, value] of Object.entries(values)) {
+      const el = form.locator(`[name="${name}"]`);
+      if ((await el.evaluate((x) => x.tagName)) === "SELECT") await el.selectOption(String(value));
+      else await el.fill(String(value));
+    }
+  };
+  await fill(createForm, { ...profile, exposure_start_year: 1970 });
+  await createForm.getByRole("button", { name: "Create the operator" }).click();
+  const startError = (await page.locator('#operator-create-form [data-error-for="exposure_start_year"]').innerText()).trim();
+  check(/not before the birth year/.test(startError), `an exposure start before the birth year is refused beside its field: "${startError}"`);
+  await fill(createForm, { exposure_start_year: 1999 });
+  await createForm.getByRole("button", { name: "Create the operator" }).click();
+  await page.waitForFunction(() => /^#\/operators\/./.test(location.hash) && document.body.dataset.operatorReady, null, { timeout: 20_000 });
+  const createdId = await page.evaluate(() => document.body.dataset.operatorReady);
+  const created = await (await api(`/api/v1/operators/${createdId}`)).json();
+  check(Object.entries(profile).every(([k, v]) => created[k] === v), `the form created the operator with its profile: ${JSON.stringify(Object.fromEntries(Object.keys(profile).map((k) => [k, created[k]])))}`);
+  const title = (await page.locator("#operator-title").innerText()).trim();
+  check(title.includes("Created In UI"), `and opened its page: "${title}"`);
+
+  // The same id again: the API's 409, shown beside the operator ID.
+  await page.locator("#account").getByRole("link", { name: "Operators" }).click();
+  await page.locator("#view-fleet").waitFor({ state: "visible" });
+  check(!(await page.locator("#operator-new").evaluate((d) => d.open)) && (await page.getByLabel("Operator ID", { exact: true }).inputValue()) === "", "the new-operator form is closed and empty when the fleet page opens again");
+  await page.locator("#operator-new summary").click();
+  await fill(createForm, { external_id: profile.external_id });
+  await createForm.getByRole("button", { name: "Create the operator" }).click();
+  await page.locator('#operator-create-form [data-error-for="external_id"]:not(:empty)').waitFor({ timeout: 10_000 });
+  const dupText = (await page.locator('#operator-create-form [data-error-for="external_id"]').innerText()).trim();
+  const dupProblem = (await page.locator("#operator-create-form .problem").innerText()).trim();
+  check(/exists|already/i.test(dupText) && /operator_exists/.test(dupProblem), `a taken operator ID: the API's refusal beside the field ("${dupText}") and its code ("${dupProblem.replace(/\s+/g, " ")}")`);
+  await axeCheck(page, "the new-operator form with a refusal");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-operator-create-desktop.png"), fullPage: true });
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  const createOverflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  check(createOverflow <= 0, `at 390 px the new-operator form does not scroll sideways (overflow ${createOverflow} px)`);
+  await axeCheck(page, "the new-operator form, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-operator-create-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+
+  // The fleet as CSV: every operator of the API's ranking, in its order.
+  const ranked = (await (await api("/api/v1/operators?sort=risk&limit=500")).json()).items;
+  const fleetFile = await download(page, page.getByRole("button", { name: "Download the operators as CSV" }));
+  const fleetLines = fleetFile.bytes.toString("utf8").trim().split(/\r?\n/);
+  check(/^operators-\d{4}-\d{2}-\d{2}\.csv$/.test(fleetFile.name) && fleetLines.length === ranked.length + 1 && fleetLines.slice(1).every((line, i) => line.startsWith(`${ranked[i].external_id},`)), `the fleet CSV (${fleetFile.name}) has the API's ${ranked.length} operators in its order: ${fleetLines[0]}`);
+
+  // Editing the profile: body mass changed, days per year emptied (back to the default 240).
+  await page.goto(`${baseUrl}#/operators/${createdId}`);
+  await page.waitForFunction((want) => document.body.dataset.operatorReady === want, createdId, { timeout: 20_000 });
+  await page.locator("#operator-edit summary").click();
+  const editForm = page.locator("#operator-edit-form");
+  const shownProfile = await editForm.evaluate((form) => Object.fromEntries([...form.querySelectorAll("input, select")].map((el) => [el.name, el.value])));
+  check(Object.entries(profile).filter(([k]) => k !== "external_id").every(([k, v]) => shownProfile[k] === String(v)), `the profile form shows the API's values: ${JSON.stringify(shownProfile)}`);
+  await axeCheck(page, "the operator page with the profile form open");
+  await page.locator("#operator-edit").screenshot({ path: path.join(artifacts, "dashboard-operator-edit-desktop.png") });
+  await fill(editForm, { body_mass_kg: 300 });
+  await editForm.getByRole("button", { name: "Save the profile" }).click();
+  const massError = (await page.locator('#operator-edit-form [data-error-for="body_mass_kg"]').innerText()).trim();
+  check(/30 to 250/.test(massError), `a body mass of 300 kg is refused beside its field: "${massError}"`);
+  await fill(editForm, { body_mass_kg: 70, days_per_year: "" });
+  await editForm.getByRole("button", { name: "Save the profile" }).click();
+  await page.waitForFunction(() => /profile is saved/.test(document.querySelector("#operator-notice")?.textContent || ""), null, { timeout: 20_000 });
+  const edited = await (await api(`/api/v1/operators/${createdId}`)).json();
+  const patch = patches.find((p) => p.pathname === `/api/v1/operators/${createdId}`)?.body || {};
+  check(edited.body_mass_kg === 70 && edited.days_per_year === 240 && patch.days_per_year === null && edited.birth_year === 1975, `the PATCH (${JSON.stringify(patch)}) changed the body mass to ${edited.body_mass_kg} kg and cleared days per year to the default ${edited.days_per_year}`);
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  await axeCheck(page, "the operator page with the profile form, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-operator-edit-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+
+  // Deleting it (no recordings carry its id): plain delete, through the confirmation, back to the fleet.
+  const deleteChoices = await page.locator("#operator-delete input[name=delete_mode]").evaluateAll((els) => els.map((el) => `${el.value}: ${el.labels[0].textContent}`));
+  check(deleteChoices.length === 3, `three delete choices, spelled out: ${deleteChoices.join(" | ")}`);
+  await page.getByRole("button", { name: "Delete operator…" }).click();
+  await axeCheck(page, "the operator delete confirmation");
+  await page.locator("#operator-delete").screenshot({ path: path.join(artifacts, "dashboard-operator-delete-confirm.png") });
+  await page.getByRole("button", { name: "Yes, delete" }).click();
+  await page.locator("#view-fleet").waitFor({ state: "visible", timeout: 10_000 });
+  await page.waitForFunction(() => /was deleted/.test(document.querySelector("#fleet-notice")?.textContent || ""), null, { timeout: 10_000 });
+  const goneOp = await apiSend("GET", `/api/v1/operators/${createdId}`);
+  check(goneOp.status === 404 && deletes.includes(`/api/v1/operators/${createdId}`), `the operator is deleted (DELETE sent, API: HTTP ${goneOp.status}) and the fleet says so`);
+
+  // An operator with a recording: a plain delete is refused in words; with its recordings it goes.
+  const withRec = await (await apiSend("POST", "/api/v1/operators", { external_id: "op-with-recording" })).json();
+  const recForm = new FormData();
+  recForm.append("metadata", new Blob([JSON.stringify({ operator_id: "op-with-recording" })], { type: "application/json" }));
+  recForm.append("file", new Blob([await readFile(examplePath)], { type: "text/csv" }), "with-recording.csv");
+  const rec = await (await fetch(new URL("/api/v1/recordings", baseUrl), { method: "POST", headers: { Authorization: `Bearer ${apiKey}` }, body: recForm })).json();
+  await page.goto(`${baseUrl}#/operators/${withRec.id}`);
+  await page.waitForFunction((want) => document.body.dataset.operatorReady === want, withRec.id, { timeout: 20_000 });
+  await page.getByRole("button", { name: "Delete operator…" }).click();
+  await page.getByRole("button", { name: "Yes, delete" }).click();
+  const refusedBox = page.locator("#operator-delete .problem");
+  await refusedBox.waitFor({ state: "visible", timeout: 10_000 });
+  const refused = (await refusedBox.innerText()).trim().replace(/\s+/g, " ");
+  check(/operator_has_recordings/.test(refused) && /recordings/.test(refused), `a plain delete of an operator with recordings is refused in words: "${refused}"`);
+  await axeCheck(page, "the operator delete refusal");
+  await page.getByLabel("The operator, its recordings and their assessments").check();
+  await page.getByRole("button", { name: "Delete operator…" }).click();
+  await page.getByRole("button", { name: "Yes, delete" }).click();
+  await page.waitForFunction(() => /with its recordings/.test(document.querySelector("#fleet-notice")?.textContent || ""), null, { timeout: 10_000 });
+  const recGone = await apiSend("GET", `/api/v1/recordings/${rec.id}`);
+  check(deletes.includes(`/api/v1/operators/${withRec.id}`) && recGone.status === 404, `“with its recordings” sent ?cascade=true: the recording is gone too (HTTP ${recGone.status})`);
+  await axeCheck(page, "the fleet page after a delete");
+
+  // Erasing: the operator and its recordings, nothing of them left (audited as an erasure).
+  const toErase = await (await apiSend("POST", "/api/v1/operators", { external_id: "op-to-erase" })).json();
+  const eraseForm = new FormData();
+  eraseForm.append("metadata", new Blob([JSON.stringify({ operator_id: "op-to-erase" })], { type: "application/json" }));
+  eraseForm.append("file", new Blob([await readFile(examplePath)], { type: "text/csv" }), "erase.csv");
+  const eraseRec = await (await fetch(new URL("/api/v1/recordings", baseUrl), { method: "POST", headers: { Authorization: `Bearer ${apiKey}` }, body: eraseForm })).json();
+  const erasePath = `/api/v1/operators/${toErase.id}`;
+  const eraseQueries = [];
+  const onErase = (req) => {
+    if (req.method() === "DELETE" && new URL(req.url()).pathname === erasePath) eraseQueries.push(new URL(req.url()).search);
+  };
+  page.on("request", onErase);
+  await page.goto(`${baseUrl}#/operators/${toErase.id}`);
+  await page.waitForFunction((want) => document.body.dataset.operatorReady === want, toErase.id, { timeout: 20_000 });
+  await page.getByLabel("Erase everything stored of the operator").check();
+  await page.getByRole("button", { name: "Delete operator…" }).click();
+  await page.getByRole("button", { name: "Yes, delete" }).click();
+  await page.waitForFunction(() => /was erased/.test(document.querySelector("#fleet-notice")?.textContent || ""), null, { timeout: 10_000 });
+  page.off("request", onErase);
+  const erasedOp = await apiSend("GET", erasePath);
+  const erasedRec = await apiSend("GET", `/api/v1/recordings/${eraseRec.id}`);
+  check(eraseQueries.join() === "?erase=true" && erasedOp.status === 404 && erasedRec.status === 404, `“Erase everything” sent DELETE ${erasePath}${eraseQueries.join()}: the operator and its recording are gone (HTTP ${erasedOp.status}, ${erasedRec.status})`);
+
+  // The operator report for a period, and the days as CSV, from the operator page.
+  await page.goto(`${baseUrl}#/operators/${me.id}`);
+  await page.waitForFunction((want) => document.body.dataset.operatorReady === want, me.id, { timeout: 20_000 });
+  await page.getByLabel("From (first day)").fill(day.date);
+  await page.getByLabel("To (last day)").fill(day.date);
+  const pdf = await download(page, page.getByRole("button", { name: "Operator report (PDF)" }));
+  check(pdf.name === `op-browser-test-${day.date}-${day.date}.pdf` && pdf.bytes.subarray(0, 5).toString() === "%PDF-", `“Operator report (PDF)” saves a PDF (${pdf.bytes.length} bytes) as ${pdf.name}`);
+  const served = await api(`/api/v1/operators/${me.id}/report.pdf?from=${day.date}&to=${day.date}`);
+  check(served.headers.get("content-type")?.includes("application/pdf"), "the API serves that period's PDF too");
+  const daysCsv = await download(page, page.getByRole("button", { name: "Download the days as CSV" }));
+  const apiCsv = await (await fetch(new URL(`/api/v1/operators/${me.id}/days`, baseUrl), { headers: { Authorization: `Bearer ${apiKey}`, Accept: "text/csv" } })).text();
+  check(daysCsv.name === "op-browser-test-days.csv" && daysCsv.bytes.toString("utf8") === apiCsv, `the days CSV (${daysCsv.name}) is the API's`);
+  await axeCheck(page, "the operator page after the downloads");
+  await page.getByRole("link", { name: "This operator’s recordings" }).click();
+  await page.waitForFunction(() => document.body.dataset.recordingsReady && location.hash.startsWith("#/recordings?"), null, { timeout: 20_000 });
+  const ofMe = (await (await api("/api/v1/recordings?limit=20&operator_id=op-browser-test")).json()).items.map((r) => r.id).join(",");
+  const listed = await page.locator("#recordings-table tbody tr").evaluateAll((rows) => rows.map((r) => r.dataset.id).join(","));
+  check(listed === ofMe && (await page.locator("#recordings-operator").inputValue()) === "op-browser-test", "“This operator’s recordings” lists the API's recordings of the operator, the filter filled in");
+
+  // The assessment's PDF from its result page.
+  await page.goto(`${baseUrl}#/assessments/${encodeURIComponent(assessmentId)}`);
+  await page.waitForFunction((want) => document.body.dataset.resultReady === want, assessmentId, { timeout: RESULT_TIMEOUT_MS });
+  const report = await download(page, page.getByRole("button", { name: "PDF report" }));
+  check(/^op-browser-test-\d{4}-\d{2}-\d{2}-assessment-[0-9a-f]{8}\.pdf$/.test(report.name) && report.bytes.subarray(0, 5).toString() === "%PDF-", `“PDF report” saves the assessment's PDF (${report.bytes.length} bytes) as ${report.name}`);
+
+  // 16. What-if on a recording without floor_z: the seat scenario is disabled with the reason, a duration
+  // scenario is chosen instead; its result says it is a scenario at the top and leads with the comparison.
+  const recording = await (await api(`/api/v1/recordings/${encodeURIComponent((await (await api(`/api/v1/assessments/${encodeURIComponent(assessmentId)}`)).json()).recording_id)}`)).json();
+  check(!recording.channels.includes("floor_z"), `the API's recording has no floor_z channel: ${recording.channels.join(", ")}`);
+  const seat = page.locator("#wi-seat");
+  const reason = (await page.locator("#what-if-floor-hint").innerText()).trim();
+  check((await seat.isDisabled()) && !(await seat.isChecked()) && (await page.locator("#wi-duration").isChecked()) && /floor_z/.test(reason), `the seat scenario is disabled with the reason ("${reason}"), the duration scenario chosen`);
+  await axeCheck(page, "the result page with the seat scenario disabled");
+  await page.getByRole("button", { name: "Run the scenario" }).click();
+  await page.waitForFunction((first) => document.body.dataset.resultReady && document.body.dataset.resultReady !== first, assessmentId, { timeout: RESULT_TIMEOUT_MS });
+  const scenarioId = await page.evaluate(() => document.body.dataset.resultReady);
+  const scenario = await (await api(`/api/v1/assessments/${encodeURIComponent(scenarioId)}`)).json();
+  const heading = (await page.locator("#result-title").innerText()).trim();
+  check(scenario.kind === "scenario" && heading === `Scenario of assessment ${assessmentId.slice(0, 8)}: ${scenario.report.comparison.scenario}`, `the scenario's page says so at the top: "${heading}"`);
+  const order = await page.evaluate(() => {
+    const comparison = document.querySelector("#comparison");
+    const cards = document.querySelector("#cards");
+    return { visible: !comparison.hidden, first: Boolean(comparison.compareDocumentPosition(cards) & Node.DOCUMENT_POSITION_FOLLOWING), cardsTitle: document.querySelector("#cards-title").textContent };
+  });
+  check(order.visible && order.first && /not measured/.test(order.cardsTitle), `it leads with the comparison, then “${order.cardsTitle}”`);
+  const a8Row = page.locator('#comparison-table tr[data-figure="a8_ms2"]');
+  check(sameToThreeFigures((await a8Row.locator('[data-part="scenario"]').innerText()).trim(), scenario.report.comparison.a8_ms2.scenario), "its comparison shows the API's scenario A(8)");
+  await axeCheck(page, "a duration scenario's result");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-scenario-desktop.png"), fullPage: true });
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  await axeCheck(page, "a duration scenario's result, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-scenario-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+}
+
+/**
+ * 17. Recordings: the list (with the operator filter) as the API's, one recording's assessments by standing
+ * (exactly one current: the API's newest done measured one), "assess again" with other parameters (the new
+ * one becomes current), and deletion (refused while assessments refer to it, then with them).
+ */
+async function checkRecordings(page, { recordingId }) {
+  const all = (await (await api("/api/v1/recordings?limit=20")).json()).items;
+  await page.locator("#account").getByRole("link", { name: "Recordings" }).click();
+  await page.waitForFunction((want) => document.body.dataset.recordingsReady && location.hash === "#/recordings" && [...document.querySelectorAll("#recordings-table tbody tr")].map((r) => r.dataset.id).join(",") === want, all.map((r) => r.id).join(","), { timeout: 20_000 }).catch(() => {});
+  const shown = () => page.locator("#recordings-table tbody tr").evaluateAll((rows) => rows.map((r) => r.dataset.id).join(","));
+  check((await shown()) === all.map((r) => r.id).join(","), `the recordings list is the API's, newest first (${all.length})`);
+  await axeCheck(page, "the recordings list");
+  await page.getByLabel("Operator (ID)", { exact: true }).fill("op-browser-test");
+  await page.locator("#recordings-filter").getByRole("button", { name: "Filter" }).click();
+  const mine = (await (await api("/api/v1/recordings?limit=20&operator_id=op-browser-test")).json()).items;
+  await page.waitForFunction((want) => [...document.querySelectorAll("#recordings-table tbody tr")].map((r) => r.dataset.id).join(",") === want, mine.map((r) => r.id).join(","), { timeout: 10_000 }).catch(() => {});
+  check(mine.length > 0 && mine.length < all.length && (await shown()) === mine.map((r) => r.id).join(","), `the operator filter lists the API's ${mine.length} recording(s) of op-browser-test`);
+  await page.locator("#recordings-operator").fill("");
+  await page.locator("#recordings-vehicle").fill("haul-truck-2");
+  await page.locator("#recordings-filter").getByRole("button", { name: "Filter" }).click();
+  const hauls = (await (await api("/api/v1/recordings?limit=20&vehicle_id=haul-truck-2")).json()).items;
+  await page.waitForFunction((want) => [...document.querySelectorAll("#recordings-table tbody tr")].map((r) => r.dataset.id).join(",") === want, hauls.map((r) => r.id).join(","), { timeout: 10_000 }).catch(() => {});
+  check(hauls.length > 0 && (await shown()) === hauls.map((r) => r.id).join(","), `the machine filter lists the API's ${hauls.length} recording(s) of haul-truck-2`);
+  await page.screenshot({ path: path.join(artifacts, "dashboard-recordings-desktop.png"), fullPage: true });
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  await axeCheck(page, "the recordings list, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-recordings-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+
+  await page.locator("#recordings-vehicle").fill("");
+  await page.locator("#recordings-filter").getByRole("button", { name: "Filter" }).click();
+  await page.locator(`#recordings-table tbody tr[data-id="${recordingId}"] a`).click();
+  await page.waitForFunction((want) => document.body.dataset.recordingReady === want, recordingId, { timeout: 20_000 });
+  const items = (await (await api(`/api/v1/assessments?recording_id=${recordingId}&limit=100`)).json()).items;
+  const standings = await page.locator("#recording-assessments tbody tr").evaluateAll((rows) => Object.fromEntries(rows.map((r) => [r.dataset.id, r.dataset.standing])));
+  const current = items.filter((i) => i.kind === "measured" && i.status === "done" && !i.superseded_by);
+  check(Object.keys(standings).length === items.length && items.every((i) => standings[i.id] === (i.kind === "scenario" ? "scenario" : i.status !== "done" ? i.status : i.superseded_by ? "superseded" : "current")), `the recording lists its ${items.length} assessments with their standing`);
+  check(current.length === 1 && Object.values(standings).filter((v) => v === "current").length === 1 && standings[current[0].id] === "current", `exactly one is current, the API's ${current[0]?.id}`);
+  await axeCheck(page, "the recording page");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-recording-desktop.png"), fullPage: true });
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  const recOverflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  check(recOverflow <= 0, `at 390 px the recording page does not scroll sideways (overflow ${recOverflow} px)`);
+  await axeCheck(page, "the recording page, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-recording-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+
+  // Assess again with another body mass and daily duration.
+  await page.getByLabel("Body mass for this assessment (kg)").fill("95");
+  await page.getByLabel("Hours of this activity a day").fill("2");
+  await page.getByRole("button", { name: "Assess again" }).click();
+  await page.waitForFunction(() => location.hash.startsWith("#/assessments/") && document.body.dataset.resultReady, null, { timeout: RESULT_TIMEOUT_MS });
+  const againId = await page.evaluate(() => document.body.dataset.resultReady);
+  const again = await (await api(`/api/v1/assessments/${encodeURIComponent(againId)}`)).json();
+  check(again.recording_id === recordingId && again.kind === "measured" && again.request?.subject?.body_mass_kg === 95 && again.request?.exposure?.daily_exposure_h === 2 && again.superseded_by === null, `“Assess again” made a measured assessment of the recording with 95 kg and 2 h, now current (superseded_by ${again.superseded_by})`);
+  const old = await (await api(`/api/v1/assessments/${encodeURIComponent(current[0].id)}`)).json();
+  check(old.superseded_by === againId, `the previous current one is superseded by it (${old.superseded_by})`);
+
+  // Deleting a recording: refused while an assessment refers to it, then with its assessments.
+  const form = new FormData();
+  form.append("metadata", new Blob([JSON.stringify({ operator_id: "op-delete-me" })], { type: "application/json" }));
+  form.append("file", new Blob([await readFile(examplePath)], { type: "text/csv" }), "delete-me.csv");
+  const rec = await (await fetch(new URL("/api/v1/recordings", baseUrl), { method: "POST", headers: { Authorization: `Bearer ${apiKey}` }, body: form })).json();
+  const queued = await (await apiSend("POST", "/api/v1/assessments", { recording_id: rec.id })).json();
+  await finished(queued.id);
+  await page.goto(`${baseUrl}#/recordings/${rec.id}`);
+  await page.waitForFunction((want) => document.body.dataset.recordingReady === want, rec.id, { timeout: 20_000 });
+  await page.getByLabel("Delete its assessments too").uncheck();
+  await page.getByRole("button", { name: "Delete recording…" }).click();
+  await axeCheck(page, "the recording delete confirmation");
+  await page.getByRole("button", { name: "Yes, delete the recording" }).click();
+  const refusal = page.locator("#recording-delete-body .problem");
+  await refusal.waitFor({ state: "visible", timeout: 10_000 });
+  const refusalText = (await refusal.innerText()).replace(/\s+/g, " ").trim();
+  check(/recording_in_use/.test(refusalText), `without its assessments the delete is refused in words: "${refusalText}"`);
+  await page.getByLabel("Delete its assessments too").check();
+  await page.getByRole("button", { name: "Delete recording…" }).click();
+  await page.getByRole("button", { name: "Yes, delete the recording" }).click();
+  await page.waitForFunction(() => /was deleted/.test(document.querySelector("#recordings-notice")?.textContent || ""), null, { timeout: 10_000 });
+  const gone = await apiSend("GET", `/api/v1/recordings/${rec.id}`);
+  const goneAssessment = await apiSend("GET", `/api/v1/assessments/${queued.id}`);
+  check(gone.status === 404 && goneAssessment.status === 404, `with its assessments the recording is deleted (HTTP ${gone.status}, its assessment ${goneAssessment.status}) and the list says so`);
+  await axeCheck(page, "the recordings list after a delete");
+}
+
+/** 18. "Keep these values for my next upload": the next form keeps them, and says which. */
+async function checkKeptValues(page) {
+  await page.locator("#account").getByRole("link", { name: "New assessment" }).click();
+  await page.locator("#view-new").waitFor({ state: "visible" });
+  await checkFreshUploadForm(page, "before a kept upload");
+  await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
+  await page.getByLabel("Vehicle").fill("kept-loader-3");
+  await page.getByLabel("Daily exposure (hours)").fill("5");
+  await page.getByLabel("Keep these values for my next upload").check();
+  const before = await page.evaluate(() => document.body.dataset.resultReady || "");
+  await page.getByRole("button", { name: "Upload and assess" }).click();
+  await page.waitForFunction((old) => document.body.dataset.resultReady && document.body.dataset.resultReady !== old, before, { timeout: RESULT_TIMEOUT_MS });
+  await page.locator("#account").getByRole("link", { name: "New assessment" }).click();
+  await page.locator("#view-new").waitFor({ state: "visible" });
+  const kept = await page.evaluate(() => ({
+    vehicle: document.querySelector("#vehicle").value,
+    hours: document.querySelector("#daily-exposure-h").value,
+    keep: document.querySelector("#keep-values").checked,
+    file: document.querySelector("#file").files.length,
+    note: document.querySelector("#upload-kept").hidden ? "" : document.querySelector("#upload-kept").textContent,
+  }));
+  check(kept.vehicle === "kept-loader-3" && kept.hours === "5" && kept.keep && kept.file === 0 && /vehicle kept-loader-3/.test(kept.note) && /daily exposure 5/.test(kept.note), `with “Keep these values” ticked the next form keeps them and says so: "${kept.note}" (file cleared: ${kept.file === 0})`);
+  await axeCheck(page, "the new-assessment form with kept values");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-form-kept-desktop.png"), fullPage: true });
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(200);
+  await axeCheck(page, "the new-assessment form with kept values, 390 px wide");
+  await page.screenshot({ path: path.join(artifacts, "dashboard-form-kept-phone.png"), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
 }
 
 async function main() {
@@ -580,6 +1065,8 @@ async function main() {
     // `request.options`, applied to its report, and shown on the result page with figures that match it.
     await page.locator("#account").getByRole("link", { name: "New assessment" }).click();
     await page.locator("#view-new").waitFor({ state: "visible" });
+    await checkFreshUploadForm(page, "after the first upload");
+    await checkFileKinds(page);
     await page.getByLabel("Seat acceleration file").setInputFiles(examplePath);
     await page.locator("#view-new #operator").fill("op-options-test");
     await page.getByLabel("Vehicle").fill("wheel-loader-7");
@@ -604,6 +1091,11 @@ async function main() {
     checkProfileFieldsSent(optionedBody, optioned, typedProfile, "options");
     const expectedOptions = { ...DEFAULT_OPTIONS, ...CHOSEN_OPTIONS };
     check(sameObject(optioned.request?.options, expectedOptions), `the API's request.options holds exactly ${JSON.stringify(expectedOptions)} (API: ${JSON.stringify(optioned.request?.options)})`);
+    const optionedRecording = await (await api(`/api/v1/recordings/${encodeURIComponent(optioned.recording_id)}`)).json();
+    check(
+      optioned.request?.exposure?.daily_exposure_h === 8 && !optioned.request?.exposure?.activity && optionedRecording.measured_at_source !== "request" && optionedRecording.vehicle_id === "wheel-loader-7",
+      `two uploads in a row: nothing of the first carried over (daily exposure ${optioned.request?.exposure?.daily_exposure_h} h, the default; activity ${JSON.stringify(optioned.request?.exposure?.activity)}; measured_at source ${optionedRecording.measured_at_source})`,
+    );
     const optionedReport = optioned.report;
     check(
       optionedReport.spine?.contact === "compression-only" && optionedReport.spine?.mass_scaling === "masses-only" && optionedReport.iso2631_1?.profile === "de",
@@ -780,6 +1272,13 @@ async function main() {
     }
     const bars = (await (await api(`/api/v1/operators/${me.id}/plots/days.svg`)).text()).match(/<rect\b/g)?.length ?? 0;
     check(bars >= 2 * days.length, `the days plot has a bar per day for A(8) and for VDV (${bars} rects for ${days.length} day(s))`);
+    const newestDay = days[days.length - 1];
+    const dayVerdict = page.locator('#operator-verdicts [data-verdict="directive"]');
+    const dayWorse = DIRECTIVE_ORDER[newestDay.eu_2002_44.vdv] > DIRECTIVE_ORDER[newestDay.eu_2002_44.a8] ? newestDay.eu_2002_44.vdv : newestDay.eu_2002_44.a8;
+    const dayVerdictText = (await dayVerdict.innerText()).trim();
+    check((await dayVerdict.getAttribute("data-class")) === dayWorse && DIRECTIVE_WORDS[dayWorse].test(dayVerdictText) && dayVerdictText.includes(newestDay.date), `the operator's newest day has the Directive verdict of the API's ${dayWorse}: "${dayVerdictText}"`);
+    const workingLifeVerdict = page.locator('#operator-verdicts [data-verdict="iso2631_5_2004"]');
+    check((await workingLifeVerdict.count()) === 1 && (await workingLifeVerdict.getAttribute("data-class")) === meRanked.r_risk, `and the working life's R verdict (${meRanked.r_risk})`);
     await axeCheck(page, "the operator page");
     await page.screenshot({ path: path.join(artifacts, "dashboard-operator-desktop.png"), fullPage: true });
     await page.setViewportSize({ width: 390, height: 844 });
@@ -797,8 +1296,9 @@ async function main() {
     const undatedWarning = (meNow.warnings || []).find((w) => w.code === "undated_recordings");
     const warningShown = (await page.locator("#operator-undated-warning").innerText()).trim();
     check(
-      (await undatedItem.count()) === 1 && Boolean(undatedWarning) && warningShown.toLowerCase() === String(undatedWarning.message).trim().toLowerCase(),
-      `the page lists it under “Undated recordings” with the API's warning: "${warningShown}"`,
+      (await undatedItem.count()) === 1 && Boolean(undatedWarning) && !/PATCH/.test(warningShown) && /date each below\.$/.test(warningShown) &&
+        warningShown.toLowerCase().startsWith(String(undatedWarning.message).split("; date each with")[0].trim().toLowerCase()),
+      `the page lists it under “Undated recordings” with the API's warning in the page's words (no PATCH: the form is below): "${warningShown}"`,
     );
     const shownMismatches = await page.locator("#operator-mismatch-list > li").evaluateAll((items) => items.map((li) => li.dataset.assessmentId));
     const mismatches = meNow.profile_mismatches || [];
@@ -876,9 +1376,14 @@ async function main() {
       `the confirmed delete sent DELETE ${deletes.join(", ")}, the API no longer has it (HTTP ${gone.status}), and the page is the list`,
     );
 
+    await checkOperatorsAndDocuments(page, { me, day, assessmentId: secondQueued.id, patches, deletes });
+
+    await checkRecordings(page, { recordingId: assessment.recording_id });
+    await checkKeptValues(page);
+
     if (channelsPath) await checkChannels(page);
 
-    check(axeViews.length >= 19, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
+    check(axeViews.length >= 40, `axe-core ran on ${axeViews.length} views: ${axeViews.join("; ")}`);
     check(pageErrors.length === 0, `no script errors in the page${pageErrors.length ? `: ${pageErrors.join(" | ")}` : ""}`);
     check(outsideRequests.length === 0, `nothing fetched from outside the server${outsideRequests.length ? `: ${outsideRequests.join(", ")}` : ""}`);
     await context.close();

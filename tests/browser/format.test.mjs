@@ -4,7 +4,7 @@
 
 import assert from "node:assert/strict";
 import test from "node:test";
-import { explainProblem, num, progressFraction, riskClass, shortId, sourceLabel, subjectFieldLabel, utcFromLocalInput } from "../../static/format.js";
+import { explainProblem, fileNamePart, num, operatorReportFileName, pageWords, progressFraction, riskClass, shortId, sourceLabel, subjectFieldLabel, utcFromLocalInput } from "../../static/format.js";
 
 test("figures are shown to three significant figures", () => {
   assert.equal(num(0.123456), "0.123");
@@ -156,4 +156,43 @@ test("a local date-time field becomes RFC 3339 UTC, whole seconds without a frac
 test("ids are shortened to eight characters, short ones kept whole", () => {
   assert.equal(shortId("0192f0a3-1234-7abc-8def-000000000000"), "0192f0a3…");
   assert.equal(shortId("abc"), "abc");
+});
+
+test("downloaded files get names from the operator and the period", () => {
+  assert.equal(operatorReportFileName("op-7", "2026-03-01", "2026-03-31"), "op-7-2026-03-01-2026-03-31.pdf");
+  assert.equal(operatorReportFileName("Jane Doe / night", "", "2026-03-31"), "Jane-Doe-night-start-2026-03-31.pdf");
+  assert.equal(operatorReportFileName("op-7"), "op-7-start-end.pdf");
+  assert.equal(fileNamePart("../etc"), "etc");
+  assert.equal(fileNamePart(""), "unnamed");
+});
+
+test("the service's API instructions become the page's words", () => {
+  assert.equal(
+    pageWords("1 recording(s) name no day, so they count in no day and no working life; date each with PATCH /api/v1/recordings/{id} {\"measured_at\": \"2026-03-04T08:00:00Z\"}"),
+    "1 recording(s) name no day, so they count in no day and no working life; date each below.",
+  );
+  assert.equal(pageWords("a working life needs it (PATCH the operator)"), "a working life needs it (correct the operator’s profile on its page, under “Edit the profile”)");
+  const explained = explainProblem({ status: 422, problem: { code: "invalid_operator", detail: "birth_year: the operator has none; a working life needs it (PATCH the operator)" } });
+  assert.ok(!explained.lines.join(" ").includes("PATCH"));
+});
+
+test("the upload form follows the kind of file, and a refusal finds its field", async () => {
+  const { fileKind, fieldOfProblem } = await import("../../static/new-assessment.js");
+  assert.equal(fileKind({ name: "seat.WAV", type: "" }), "wav");
+  assert.equal(fileKind({ name: "seat.csv", type: "text/csv" }), "csv");
+  assert.equal(fileKind({ name: "seat.bin", type: "" }), "raw");
+  assert.equal(fileKind({ name: "seat", type: "application/json" }), "json");
+  assert.equal(fileKind(null), null);
+  assert.equal(fieldOfProblem({ code: "sample_rate_mismatch", line: 2, field: "time_s" }), "sample_rate_hz");
+  assert.equal(fieldOfProblem({ code: "invalid_scale", field: "scale_ms2_per_unit" }), "scale_ms2_per_unit");
+  assert.equal(fieldOfProblem({ code: "invalid_input", field: "subject.body_mass_kg" }), "body_mass_kg");
+  assert.equal(fieldOfProblem({ code: "non_numeric_cell", line: 3, field: "ay_m_s2" }), null);
+});
+
+test("the Directive verdict takes the worse of the A(8) and VDV classes", async () => {
+  const { worseClass } = await import("../../static/explain.js");
+  assert.equal(worseClass("below_action", "above_action"), "above_action");
+  assert.equal(worseClass("above_limit", "above_action"), "above_limit");
+  assert.equal(worseClass(null, "below_action"), "below_action");
+  assert.equal(worseClass(undefined, undefined), null);
 });

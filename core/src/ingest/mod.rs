@@ -384,6 +384,7 @@ fn assemble(
             }
         },
     };
+    check_physical(rate, samples[0].len())?;
     // ISO axis = ±source axis.
     let mut taken: [Option<Vec<f32>>; 3] = samples.map(Some);
     let mut iso: [Vec<f32>; 3] = [Vec::new(), Vec::new(), Vec::new()];
@@ -446,6 +447,40 @@ fn assemble(
 
 /// A grid that needs more points than this per row read is a broken clock, not gaps to bridge.
 const MAX_GRID_PER_ROW: usize = 10;
+
+/// The rates a seat recording can have: whole-body vibration lives below 80 Hz (ISO 2631-1), shocks are
+/// resolved by a few kHz; 1 Hz to 100 kHz leaves room for any logger and refuses timestamps that make no
+/// physical sense (`0, 1e300, 2e300`).
+pub const SAMPLE_RATE_BOUNDS_HZ: (f64, f64) = (1.0, 100_000.0);
+
+/// The longest recording, s: 31 days (a month of shifts in one file is already beyond any logger's).
+pub const MAX_SPAN_S: f64 = 31.0 * 86_400.0;
+
+fn check_physical(rate: SampleRate, rows: usize) -> Result<(), IngestError> {
+    let (lo, hi) = SAMPLE_RATE_BOUNDS_HZ;
+    let hz = rate.hz();
+    if !(lo..=hi).contains(&hz) {
+        return Err(IngestError::new(
+            IngestErrorKind::InvalidSampleRate,
+            format!(
+                "the sample rate is {hz:.6e} Hz, outside the {lo} Hz to {hi} Hz a seat recording can have \
+                 (check the time column's unit, or declare the rate)"
+            ),
+        ));
+    }
+    let span_s = rows as f64 / hz;
+    if span_s > MAX_SPAN_S {
+        return Err(IngestError::new(
+            IngestErrorKind::InvalidSampleRate,
+            format!(
+                "{rows} samples at {hz} Hz span {:.1} days, more than the 31 a recording may (check the \
+                 rate, or split the file)",
+                span_s / 86_400.0
+            ),
+        ));
+    }
+    Ok(())
+}
 
 /// Linear interpolation of irregularly stamped samples onto t_k = k·step (from the first stamp);
 /// `None` when the grid would exceed [`MAX_GRID_PER_ROW`] points per row.
