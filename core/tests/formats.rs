@@ -603,13 +603,14 @@ fn rates_and_spans_outside_physical_bounds_are_refused() {
     assert_eq!(e.kind, IngestErrorKind::InvalidSampleRate);
     assert!(e.message.contains("outside the 1 Hz"), "{e}");
     assert!(e.message.len() < 200, "{e}");
-    // A declared rate beyond 100 kHz, and one at the bound.
+    // Stamps a microsecond apart (1 MHz), and a declared rate at the upper bound.
+    let e = csv("t,x,y,z\n0,0,0,1\n0.000001,0,0,1\n0.000002,0,0,1\n0.000003,0,0,1\n").unwrap_err();
+    assert_eq!(e.kind, IngestErrorKind::InvalidSampleRate, "{e}");
     let rated = |hz: f64| IngestOptions {
         sample_rate: Some(SampleRate::new(hz).unwrap()),
         ..named("upload.csv")
     };
     let rows = "x,y,z\n0,0,1\n0,0,1\n0,0,1\n";
-    assert!(decode(rows.as_bytes(), &rated(200_000.0)).is_err());
     assert!(decode(rows.as_bytes(), &rated(100_000.0)).is_ok());
     // Four samples at 1 Hz span 4 s; at 1e-6 Hz the rate is refused before the span is judged.
     assert!(decode(rows.as_bytes(), &rated(1.0)).is_ok());
