@@ -219,6 +219,17 @@ pub async fn open(
     options: StoredOptions,
     body: Bytes,
 ) -> Result<RecordingMeta, SegmentError> {
+    // Raw samples carry no rate: opened without one, no segment could ever be read, nor the close.
+    if options.format == Format::RawF32Le && options.sample_rate_hz.is_none() {
+        return Err(SegmentError::Invalid {
+            seq: 0,
+            error: IngestError::new(
+                IngestErrorKind::SampleRateRequired,
+                "raw samples carry no rate: declare sample_rate_hz when opening the recording",
+            )
+            .with_field("sample_rate_hz"),
+        });
+    }
     let checked = check_blocking(options.clone(), Vec::new(), 0, body.clone(), None).await?;
     let id = RecordingId::new();
     let declared_hz = options.sample_rate_hz.map_or(0.0, |r| r.hz());

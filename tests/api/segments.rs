@@ -404,3 +404,35 @@ async fn an_open_request_needs_a_format_and_a_segment_limit_holds() {
     assert_eq!(problem(unknown, 404).await["code"], "unknown_recording");
     app.stop().await;
 }
+
+#[tokio::test]
+async fn a_raw_recording_cannot_be_opened_without_its_rate() {
+    let app = crate::helpers::spawn_app().await;
+    let r = app
+        .upload(
+            Vec::<u8>::new(),
+            "application/octet-stream",
+            "?open=true&format=raw-f32le",
+        )
+        .await;
+    let p = crate::helpers::problem(r, 422).await;
+    assert_eq!(p["code"], "sample_rate_required");
+    assert_eq!(p["field"], "sample_rate_hz");
+    // Nothing was opened; with the rate it opens.
+    assert_eq!(
+        app.get_json("/api/v1/recordings").await["items"]
+            .as_array()
+            .unwrap()
+            .len(),
+        0
+    );
+    let r = app
+        .upload(
+            Vec::<u8>::new(),
+            "application/octet-stream",
+            "?open=true&format=raw-f32le&sample_rate_hz=400",
+        )
+        .await;
+    assert_eq!(r.status(), 201);
+    app.stop().await;
+}
