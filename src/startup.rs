@@ -323,7 +323,8 @@ pub fn router(ctx: ApiContext, max_upload_bytes: usize, limits: RequestLimits) -
                     .unwrap_or("");
                 // The path only: query strings carry operator and vehicle labels, which are health data.
                 tracing::info_span!("request", method = %request.method(), path = %request.uri().path(), request_id = %request_id)
-            }),
+            })
+            .on_failure(crate::http::failure_log::on_failure),
         )
         .layer(PropagateRequestIdLayer::x_request_id())
         .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))

@@ -13,6 +13,8 @@ pub mod content_encoding;
 pub mod csv_body;
 /// `ApiError` and the single place errors become problem+json.
 pub mod error;
+/// What the request trace logs of a failed response (503 load shedding at most once a second).
+pub mod failure_log;
 /// Security headers (CSP, nosniff, framing, referrer) on every response.
 pub mod headers;
 /// `ApiJson<T>`: JSON bodies whose refusals are problems naming the field.
