@@ -348,7 +348,9 @@ export function setupNewAssessment({ onDone, onUnauthorized }) {
       // A refusal that names a field of the form (`field`: `sample_rate_hz`, `subject.body_mass_kg`,
       // `options.integrator`) is shown beside it too, the Advanced part opened where it sits.
       const explained = explainProblem(err);
-      markField(fieldOfProblem(err.problem), [explained.title, explained.lines[0]].filter(Boolean).join(": "));
+      // Beside the field: what is wrong and what to do (the last line, the hint); the details are below.
+      const todo = explained.lines[explained.lines.length - 1];
+      markField(fieldOfProblem(err.problem), [explained.title, todo].filter(Boolean).map((t) => String(t).replace(/\.?$/, ".")).join(" "));
       problemBox.focus();
     } finally {
       start.disabled = false;
