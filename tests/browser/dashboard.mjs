@@ -699,6 +699,10 @@ async function checkOperatorsAndDocuments(page, { me, day, assessmentId, patches
   const reason = (await page.locator("#what-if-floor-hint").innerText()).trim();
   check((await seat.isDisabled()) && !(await seat.isChecked()) && (await page.locator("#wi-duration").isChecked()) && /floor_z/.test(reason), `the seat scenario is disabled with the reason ("${reason}"), the duration scenario chosen`);
   await axeCheck(page, "the result page with the seat scenario disabled");
+  // A duration other than the baseline's own, so the comparison has a change to show.
+  const baselineHours = (await (await api(`/api/v1/assessments/${encodeURIComponent(assessmentId)}`)).json()).report.exposure.daily_exposure_h;
+  const scenarioHours = baselineHours === 2 ? 3 : 2;
+  await page.locator("#wi-hours").fill(String(scenarioHours));
   await page.getByRole("button", { name: "Run the scenario" }).click();
   await page.waitForFunction((first) => document.body.dataset.resultReady && document.body.dataset.resultReady !== first, assessmentId, { timeout: RESULT_TIMEOUT_MS });
   const scenarioId = await page.evaluate(() => document.body.dataset.resultReady);
@@ -712,7 +716,12 @@ async function checkOperatorsAndDocuments(page, { me, day, assessmentId, patches
   });
   check(order.visible && order.first && /not measured/.test(order.cardsTitle), `it leads with the comparison, then “${order.cardsTitle}”`);
   const a8Row = page.locator('#comparison-table tr[data-figure="a8_ms2"]');
-  check(sameToThreeFigures((await a8Row.locator('[data-part="scenario"]').innerText()).trim(), scenario.report.comparison.a8_ms2.scenario), "its comparison shows the API's scenario A(8)");
+  const cmp = scenario.report.comparison.a8_ms2;
+  check(sameToThreeFigures((await a8Row.locator('[data-part="scenario"]').innerText()).trim(), cmp.scenario), "its comparison shows the API's scenario A(8)");
+  check(sameToThreeFigures((await a8Row.locator('[data-part="baseline"]').innerText()).trim(), cmp.baseline), "and the API's baseline A(8)");
+  // A(8) scales as √(t_d / 8 h): the change is the square root of the durations' ratio, whatever the signal.
+  const wantChange = 100 * (Math.sqrt(scenarioHours / baselineHours) - 1);
+  check(Math.abs(cmp.change_percent - wantChange) < 1e-6 && /[−-]?\d/.test((await a8Row.locator('[data-part="change"]').innerText()).trim()), `the A(8) change is √(${scenarioHours} h / ${baselineHours} h) − 1 = ${wantChange.toFixed(2)} %`);
   await axeCheck(page, "a duration scenario's result");
   await page.screenshot({ path: path.join(artifacts, "dashboard-scenario-desktop.png"), fullPage: true });
   await page.setViewportSize({ width: 390, height: 844 });
