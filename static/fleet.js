@@ -6,6 +6,7 @@ import { classBadge } from "./badge.js";
 import { $, h, saveBlob, showProblem } from "./dom.js";
 import { explainProblem, num } from "./format.js";
 import { setupCreateOperator } from "./operator-edit.js";
+import { cursorPages, loadTable, showPaging, wirePaging } from "./pager.js";
 
 // The fleet as CSV: one row per operator, the columns of the table (SI units in the names).
 const CSV_COLUMNS = [
@@ -48,17 +49,13 @@ export function setupFleet({ onUnauthorized, onCreated }) {
   const next = $("#fleet-next");
   const pageLabel = $("#fleet-page");
   const filter = $("#fleet-filter");
-  let cursors = [undefined];
-  let page = 0;
-  let nextCursor = null;
+  const pages = cursorPages();
   let vehicleId = "";
 
-  async function load() {
-    showProblem(problemBox, null);
-    tbody.setAttribute("aria-busy", "true");
-    try {
-      const result = await listOperators({ sort: "risk", limit: PAGE_SIZE, cursor: cursors[page], vehicleId });
-      nextCursor = result.next_cursor ?? null;
+  function load() {
+    return loadTable(tbody, problemBox, onUnauthorized, async () => {
+      const result = await listOperators({ sort: "risk", limit: PAGE_SIZE, cursor: pages.cursor, vehicleId });
+      pages.nextCursor = result.next_cursor ?? null;
       tbody.replaceChildren(
         ...result.items.map((o) => {
           const last = o.last_30_days || {};
@@ -75,38 +72,15 @@ export function setupFleet({ onUnauthorized, onCreated }) {
           );
         }),
       );
-      empty.hidden = result.items.length > 0 || page > 0;
-      prev.disabled = page === 0;
-      next.disabled = !nextCursor;
-      pageLabel.textContent = `Page ${page + 1}`;
-    } catch (err) {
-      if (err.status === 401) {
-        onUnauthorized();
-        return;
-      }
-      showProblem(problemBox, explainProblem(err));
-    } finally {
-      tbody.removeAttribute("aria-busy");
-    }
+      showPaging({ empty, prev, next, pageLabel }, result.items.length, pages);
+    });
   }
 
-  prev.addEventListener("click", () => {
-    if (page === 0) return;
-    page -= 1;
-    load();
-  });
-  next.addEventListener("click", () => {
-    if (!nextCursor) return;
-    page += 1;
-    cursors = cursors.slice(0, page);
-    cursors[page] = nextCursor;
-    load();
-  });
+  wirePaging(prev, next, pages, load);
   filter.addEventListener("submit", (event) => {
     event.preventDefault();
     vehicleId = filter.elements.vehicle_id.value.trim();
-    cursors = [undefined];
-    page = 0;
+    pages.reset();
     load();
   });
 
@@ -145,8 +119,7 @@ export function setupFleet({ onUnauthorized, onCreated }) {
 
   return {
     show() {
-      cursors = [undefined];
-      page = 0;
+      pages.reset();
       noticeLine.textContent = pendingNotice;
       pendingNotice = "";
       creator.reset();

@@ -3,8 +3,9 @@
 
 import { getRecording, listAssessments } from "./api.js";
 import { classBadge } from "./badge.js";
-import { $, h, showProblem } from "./dom.js";
-import { dateTime, explainProblem, statusLabel } from "./format.js";
+import { $, h } from "./dom.js";
+import { dateTime, statusLabel } from "./format.js";
+import { cursorPages, loadTable, showPaging, wirePaging } from "./pager.js";
 
 const PAGE_SIZE = 10;
 
@@ -85,20 +86,15 @@ export function setupList({ onUnauthorized }) {
   const newer = $("#list-newer");
   const older = $("#list-older");
   const pageLabel = $("#list-page");
-  // cursors[i] is the cursor of page i (undefined for the first page).
-  let cursors = [undefined];
-  let page = 0;
-  let next = null;
+  const pages = cursorPages();
   // What the next show() says once (e.g. "The assessment was deleted.").
   let pendingNotice = "";
 
-  async function load() {
-    showProblem(problemBox, null);
-    tbody.setAttribute("aria-busy", "true");
-    try {
-      const result = await listAssessments({ limit: PAGE_SIZE, cursor: cursors[page] });
+  function load() {
+    return loadTable(tbody, problemBox, onUnauthorized, async () => {
+      const result = await listAssessments({ limit: PAGE_SIZE, cursor: pages.cursor });
       const items = Array.isArray(result) ? result : result.items || result.data || [];
-      next = Array.isArray(result) ? null : result.next_cursor ?? result.next ?? null;
+      pages.nextCursor = Array.isArray(result) ? null : result.next_cursor ?? result.next ?? null;
       const rows = await Promise.all(items.map((item) => withLabels(listRow(item))));
       tbody.replaceChildren(
         ...rows.map((row) => {
@@ -114,32 +110,11 @@ export function setupList({ onUnauthorized }) {
           );
         }),
       );
-      empty.hidden = items.length > 0 || page > 0;
-      newer.disabled = page === 0;
-      older.disabled = !next;
-      pageLabel.textContent = `Page ${page + 1}`;
-    } catch (err) {
-      if (err.status === 401) {
-        onUnauthorized();
-        return;
-      }
-      showProblem(problemBox, explainProblem(err));
-    } finally {
-      tbody.removeAttribute("aria-busy");
-    }
+      showPaging({ empty, prev: newer, next: older, pageLabel }, items.length, pages);
+    });
   }
 
-  newer.addEventListener("click", () => {
-    if (page === 0) return;
-    page -= 1;
-    notice.textContent = "";
-    load();
-  });
-  older.addEventListener("click", () => {
-    if (!next) return;
-    page += 1;
-    cursors = cursors.slice(0, page);
-    cursors[page] = next;
+  wirePaging(newer, older, pages, () => {
     notice.textContent = "";
     load();
   });
@@ -147,8 +122,7 @@ export function setupList({ onUnauthorized }) {
   return {
     /** Reloads from the first page (the newest assessments). */
     show() {
-      cursors = [undefined];
-      page = 0;
+      pages.reset();
       notice.textContent = pendingNotice;
       pendingNotice = "";
       return load();

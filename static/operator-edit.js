@@ -3,6 +3,7 @@
 // API (`field` names the field) is shown beside that field.
 
 import { createOperator, deleteOperator, patchOperator } from "./api.js";
+import { deleteConfirmParts, wireDeleteConfirm } from "./confirm.js";
 import { h, showProblem } from "./dom.js";
 import { explainProblem } from "./format.js";
 
@@ -231,54 +232,25 @@ export function renderDeleteOperator(container, operator, { onDeleted, onUnautho
       h("p", { id: `op-delete-${c.value}-hint`, class: "hint" }, c.hint),
     ),
   );
-  const start = h("button", { type: "button", class: "danger", "aria-expanded": "false", "aria-controls": "op-delete-confirm" }, "Delete operator…");
-  const question = h("p", { id: "op-delete-question", tabindex: "-1" });
-  const yes = h("button", { type: "button", class: "danger-solid" }, "Yes, delete");
-  const no = h("button", { type: "button" }, "Cancel");
-  const confirm = h("div", { id: "op-delete-confirm", class: "card confirm", role: "group", "aria-labelledby": "op-delete-question", hidden: true }, question, h("p", { class: "actions" }, yes, no));
-  const status = h("p", { role: "status", "aria-live": "polite" });
-  const problemBox = h("div", { class: "problem", role: "alert", tabindex: "-1", hidden: true });
+  const parts = deleteConfirmParts("op-delete", { startLabel: "Delete operator…", yesLabel: "Yes, delete" });
+  const { start, question, confirm, status, problemBox } = parts;
   const fieldset = h("fieldset", {}, h("legend", {}, "What to delete"), choices);
   container.replaceChildren(fieldset, h("p", { class: "actions" }, start), confirm, status, problemBox);
   const chosen = () => fieldset.querySelector("input[name=delete_mode]:checked")?.value || "plain";
-  const close = () => {
-    confirm.hidden = true;
-    start.setAttribute("aria-expanded", "false");
-  };
-  start.onclick = () => {
-    showProblem(problemBox, null);
-    const choice = DELETE_CHOICES.find((c) => c.value === chosen());
-    question.replaceChildren(h("strong", {}, `Delete ${name}: ${choice.label.toLowerCase()}?`), " It cannot be undone.");
-    confirm.hidden = false;
-    start.setAttribute("aria-expanded", "true");
-    question.focus();
-  };
-  no.onclick = () => {
-    close();
-    start.focus();
-  };
-  yes.onclick = async () => {
-    const mode = chosen();
-    yes.disabled = true;
-    start.disabled = true;
-    status.textContent = "Deleting…";
-    try {
-      await deleteOperator(operator.id, { cascade: mode === "cascade", erase: mode === "erase" });
-    } catch (err) {
-      if (err.status === 401) {
-        onUnauthorized();
-        return;
-      }
-      status.textContent = "";
-      close();
-      yes.disabled = false;
-      start.disabled = false;
-      const explained = explainProblem(err);
-      showProblem(problemBox, explained);
-      problemBox.focus();
-      return;
-    }
-    status.textContent = "Deleted.";
-    onDeleted(mode, name);
-  };
+  let mode;
+  wireDeleteConfirm(parts, {
+    onOpen() {
+      const choice = DELETE_CHOICES.find((c) => c.value === chosen());
+      question.replaceChildren(h("strong", {}, `Delete ${name}: ${choice.label.toLowerCase()}?`), " It cannot be undone.");
+    },
+    action() {
+      mode = chosen();
+      return deleteOperator(operator.id, { cascade: mode === "cascade", erase: mode === "erase" });
+    },
+    onDone() {
+      status.textContent = "Deleted.";
+      onDeleted(mode, name);
+    },
+    onUnauthorized,
+  });
 }

@@ -3,9 +3,11 @@
 
 import { createAssessment, deleteRecording, getRecording, listRecordings, recordingAssessments } from "./api.js";
 import { classBadge } from "./badge.js";
+import { deleteConfirmParts, wireDeleteConfirm } from "./confirm.js";
 import { $, h, showProblem } from "./dom.js";
 import { followAssessment } from "./follow.js";
 import { dateTime, explainProblem, num, progressFraction, shortId, statusLabel } from "./format.js";
+import { cursorPages, loadTable, showPaging, wirePaging } from "./pager.js";
 
 const PAGE_SIZE = 20;
 
@@ -21,19 +23,15 @@ export function setupRecordings({ onUnauthorized }) {
   const next = $("#recordings-next");
   const filter = $("#recordings-filter");
   const noticeLine = $("#recordings-notice");
-  let cursors = [undefined];
-  let page = 0;
-  let nextCursor = null;
+  const pages = cursorPages();
   let filters = {};
   let pendingNotice = "";
 
-  async function load() {
-    showProblem(problemBox, null);
-    tbody.setAttribute("aria-busy", "true");
-    delete document.body.dataset.recordingsReady;
-    try {
-      const result = await listRecordings({ ...filters, limit: PAGE_SIZE, cursor: cursors[page] });
-      nextCursor = result.next_cursor ?? null;
+  function load() {
+    return loadTable(tbody, problemBox, onUnauthorized, async () => {
+      delete document.body.dataset.recordingsReady;
+      const result = await listRecordings({ ...filters, limit: PAGE_SIZE, cursor: pages.cursor });
+      pages.nextCursor = result.next_cursor ?? null;
       tbody.replaceChildren(
         ...result.items.map((rec) =>
           h(
@@ -48,42 +46,19 @@ export function setupRecordings({ onUnauthorized }) {
           ),
         ),
       );
-      $("#recordings-empty").hidden = result.items.length > 0 || page > 0;
-      prev.disabled = page === 0;
-      next.disabled = !nextCursor;
-      $("#recordings-page").textContent = `Page ${page + 1}`;
+      showPaging({ empty: $("#recordings-empty"), prev, next, pageLabel: $("#recordings-page") }, result.items.length, pages);
       document.body.dataset.recordingsReady = "true";
-    } catch (err) {
-      if (err.status === 401) {
-        onUnauthorized();
-        return;
-      }
-      showProblem(problemBox, explainProblem(err));
-    } finally {
-      tbody.removeAttribute("aria-busy");
-    }
+    });
   }
 
-  prev.addEventListener("click", () => {
-    if (page === 0) return;
-    page -= 1;
-    load();
-  });
-  next.addEventListener("click", () => {
-    if (!nextCursor) return;
-    page += 1;
-    cursors = cursors.slice(0, page);
-    cursors[page] = nextCursor;
-    load();
-  });
+  wirePaging(prev, next, pages, load);
   filter.addEventListener("submit", (event) => {
     event.preventDefault();
     filters = {
       operatorId: filter.elements.operator_id.value.trim() || undefined,
       vehicleId: filter.elements.vehicle_id.value.trim() || undefined,
     };
-    cursors = [undefined];
-    page = 0;
+    pages.reset();
     noticeLine.textContent = "";
     load();
   });
@@ -91,8 +66,7 @@ export function setupRecordings({ onUnauthorized }) {
   return {
     /** Shows the first page; `preset` (from the address: operator_id, vehicle_id) fills the filters. */
     show(preset = {}) {
-      cursors = [undefined];
-      page = 0;
+      pages.reset();
       filter.elements.operator_id.value = preset.operator_id || "";
       filter.elements.vehicle_id.value = preset.vehicle_id || "";
       filters = { operatorId: preset.operator_id || undefined, vehicleId: preset.vehicle_id || undefined };
@@ -243,52 +217,19 @@ function againForm(recordingId, { onDone, onUnauthorized, signal }) {
 
 function deletePart(rec, count, { onDeleted, onUnauthorized }) {
   const cascadeBox = h("input", { type: "checkbox", id: "recording-delete-cascade", name: "cascade", checked: count > 0, "aria-describedby": "recording-delete-cascade-hint" });
-  const start = h("button", { type: "button", class: "danger", "aria-expanded": "false", "aria-controls": "recording-delete-confirm" }, "Delete recording…");
-  const question = h("p", { id: "recording-delete-question", tabindex: "-1" });
-  const yes = h("button", { type: "button", class: "danger-solid" }, "Yes, delete the recording");
-  const no = h("button", { type: "button" }, "Cancel");
-  const confirm = h("div", { id: "recording-delete-confirm", class: "card confirm", role: "group", "aria-labelledby": "recording-delete-question", hidden: true }, question, h("p", { class: "actions" }, yes, no));
-  const status = h("p", { role: "status", "aria-live": "polite" });
-  const problemBox = h("div", { class: "problem", role: "alert", tabindex: "-1", hidden: true });
-  const close = () => {
-    confirm.hidden = true;
-    start.setAttribute("aria-expanded", "false");
-  };
-  start.onclick = () => {
-    showProblem(problemBox, null);
-    question.replaceChildren(
-      h("strong", {}, cascadeBox.checked ? `Delete the recording and its ${count} assessment(s)?` : "Delete the recording?"),
-      " Its samples go; it cannot be undone.",
-    );
-    confirm.hidden = false;
-    start.setAttribute("aria-expanded", "true");
-    question.focus();
-  };
-  no.onclick = () => {
-    close();
-    start.focus();
-  };
-  yes.onclick = async () => {
-    yes.disabled = true;
-    start.disabled = true;
-    status.textContent = "Deleting…";
-    try {
-      await deleteRecording(rec.id, { cascade: cascadeBox.checked });
-    } catch (err) {
-      if (err.status === 401) {
-        onUnauthorized();
-        return;
-      }
-      status.textContent = "";
-      close();
-      yes.disabled = false;
-      start.disabled = false;
-      showProblem(problemBox, explainProblem(err));
-      problemBox.focus();
-      return;
-    }
-    onDeleted(rec);
-  };
+  const parts = deleteConfirmParts("recording-delete", { startLabel: "Delete recording…", yesLabel: "Yes, delete the recording" });
+  const { start, question, confirm, status, problemBox } = parts;
+  wireDeleteConfirm(parts, {
+    onOpen() {
+      question.replaceChildren(
+        h("strong", {}, cascadeBox.checked ? `Delete the recording and its ${count} assessment(s)?` : "Delete the recording?"),
+        " Its samples go; it cannot be undone.",
+      );
+    },
+    action: () => deleteRecording(rec.id, { cascade: cascadeBox.checked }),
+    onDone: () => onDeleted(rec),
+    onUnauthorized,
+  });
   return [
     h(
       "div",

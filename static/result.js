@@ -4,6 +4,7 @@
 
 import { assessmentPdf, deleteAssessment, fetchPlot, getRecording } from "./api.js";
 import { CHANNEL_PLOTS, renderChannelParts, scenarioTitle } from "./channels.js";
+import { wireDeleteConfirm } from "./confirm.js";
 import { $, h, saveBlob, showProblem } from "./dom.js";
 import { dateTime, explainProblem, fileNamePart, int, num, progressFraction, riskClass, sentence, shortId, sourceLabel, statusLabel } from "./format.js";
 import { explainPanel, reportVerdicts } from "./explain.js";
@@ -412,47 +413,19 @@ function setupDelete(assessment, { onDeleted, onUnauthorized }) {
   $("#delete-what").textContent = kind === "scenario"
     ? "Its report and plots are deleted; the baseline assessment stays."
     : "Its report and plots are deleted, and so are its what-if scenarios. When it is the recording's current assessment, the previous one of the recording counts again for the operator's days.";
-  const close = () => {
-    confirm.hidden = true;
-    start.setAttribute("aria-expanded", "false");
-  };
+  const close = wireDeleteConfirm({ start, confirm, question: $("#delete-question"), yes, no, status, problemBox }, {
+    action: () => deleteAssessment(assessment.id),
+    onDone() {
+      status.textContent = "Deleted.";
+      onDeleted?.(assessment.id);
+    },
+    onUnauthorized,
+  });
   close();
   status.textContent = "";
   showProblem(problemBox, null);
   start.disabled = false;
   yes.disabled = false;
-  start.onclick = () => {
-    showProblem(problemBox, null);
-    confirm.hidden = false;
-    start.setAttribute("aria-expanded", "true");
-    $("#delete-question").focus();
-  };
-  no.onclick = () => {
-    close();
-    start.focus();
-  };
-  yes.onclick = async () => {
-    yes.disabled = true;
-    start.disabled = true;
-    status.textContent = "Deleting…";
-    try {
-      await deleteAssessment(assessment.id);
-    } catch (err) {
-      if (err.status === 401) {
-        onUnauthorized();
-        return;
-      }
-      status.textContent = "";
-      close();
-      start.disabled = false;
-      yes.disabled = false;
-      showProblem(problemBox, explainProblem(err));
-      problemBox.focus();
-      return;
-    }
-    status.textContent = "Deleted.";
-    onDeleted?.(assessment.id);
-  };
   section.hidden = false;
 }
 
